@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(sphfsi VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(SPHFSI_NATIVE "Optimise for the build machine's processor (-march=native)" OFF)
+option(SPHFSI_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(sphfsi_warnings INTERFACE)
+target_compile_options(sphfsi_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(SPHFSI_NATIVE)
+  target_compile_options(sphfsi_warnings INTERFACE -march=native)
+endif()
+
+# The solver library: everything but main(); the executable and the tests link it.
+add_library(sphfsi_lib STATIC
+  src/scene/parameters.cpp
+  src/io/hdf5_frames.cpp
+  src/io/probes_csv.cpp
+  src/io/run_record.cpp
+  src/io/case_file.cpp
+  src/io/reference_data.cpp
+  integrators/predictor_corrector.cpp
+  integrators/arkode_erk.cpp
+  integrators/integrator_factory.cpp
+  cases/registry.cpp
+  cases/common.cpp
+  cases/hydrostatic_tank.cpp
+  cases/dam_break.cpp
+  cases/gate_flow.cpp
+  src/app/runner.cpp
+  src/app/runner_2d.cpp
+  src/app/runner_3d.cpp
+)
+target_include_directories(sphfsi_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sphfsi_lib PUBLIC
+  SPHFSI_VERSION="${PROJECT_VERSION}"
+  SPHFSI_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(sphfsi_lib
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json sphfsi_warnings
+         SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+         tomlplusplus::tomlplusplus
+  PRIVATE ${HDF5_C_LIBRARIES})
+target_include_directories(sphfsi_lib PRIVATE ${HDF5_C_INCLUDE_DIRS})
+
+add_executable(sphfsi src/app/main.cpp)
+target_link_libraries(sphfsi PRIVATE sphfsi_lib CLI11::CLI11)
+
+if(SPHFSI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

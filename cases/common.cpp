@@ -1,0 +1,91 @@
+#include "cases/common.hpp"
+
+
+namespace sphfsi {
+
+void declare_common_parameters(Parameters& p) {
+  using C = Parameters::Check;
+  p.integer("dim", 2, "spatial dimension (2 or 3)");
+  p.real("dx", 0.002, "m", "particle spacing", C::positive);
+  p.real_or_auto("dt", std::nullopt, "s", "time step: a number for fixed steps, auto for the CFL limit (pc) or adaptive steps (erk)");
+  p.real("t_end", 0.2, "s", "simulated end time", C::positive);
+  p.real("frame_interval", 0.01, "s", "time between frames in frames.h5", C::positive);
+  p.real("probe_interval", 0.001, "s", "time between rows of probes.csv", C::positive);
+  p.text("integrator", "pc", "pc or erk:TABLE_NAME (an ARKode explicit Butcher table)");
+  p.real("rtol", 1e-4, "", "relative tolerance of adaptive ERK runs", C::positive);
+  p.real("atol", 1e-4, "", "absolute tolerance of adaptive ERK runs, in units of each field's scale (dx, sqrt(g H), rho0)", C::positive);
+  p.real("cfl", 0.2, "", "C_cfl of the step limit dt <= C_cfl h / (c0 + |v|max)", C::positive);
+  p.real("alpha", 0.1, "", "Monaghan artificial viscosity coefficient (Eq. 22); 0 switches it off", C::non_negative);
+  p.real("rho0", 1000.0, "kg/m^3", "fluid rest density", C::positive);
+  p.real("beta", 2e6, "Pa", "fluid compressibility modulus, c0^2 = beta / rho0 (Eq. 20)", C::positive);
+  p.real_or_auto("c0", std::nullopt, "m/s", "fluid sound speed; overrides beta when set");
+  p.real("mu", 1e-3, "Pa s", "fluid dynamic viscosity (Eq. 19); 0 switches laminar viscosity off", C::non_negative);
+  p.real("gravity", standard_gravity, "m/s^2", "gravitational acceleration (downwards)", C::non_negative);
+  p.text("kernel", "cubic", "smoothing kernel", {"cubic", "wendland"});
+  p.real("h_factor", 1.3, "", "smoothing length h = h_factor dx", C::positive);
+  p.text("density", "continuity", "density by continuity (Eq. 18) or summation (Eq. 17, pc only)", {"continuity", "summation"});
+  p.real("xsph_epsilon", 0.5, "", "XSPH coefficient (Eq. 41); 0 switches XSPH off", C::non_negative);
+  p.real("free_surface_threshold", 0.93, "", "fluid with rho < threshold rho0 gets P = 0", C::unit_interval);
+  p.real("skin", 0.1, "", "Verlet skin of the neighbour list, as a fraction of the support 2h", C::non_negative);
+  p.text("initial_pressure", "hydrostatic", "initial fluid pressure", {"hydrostatic", "zero"});
+}
+
+template <int D> void setup_fluid(Scene<D>& s, const Parameters& p, Real depth) {
+  const Real dx = p.get_real("dx");
+  const Real rho0 = p.get_real("rho0");
+  s.spacing = dx;
+  s.fluid.rest_density = rho0;
+  const auto c0 = p.get_real_or_auto("c0");
+  s.fluid.sound_speed = c0 ? *c0 : std::sqrt(p.get_real("beta") / rho0);
+  s.fluid.dynamic_viscosity = p.get_real("mu");
+  s.options.kernel = p.get_text("kernel") == "wendland" ? KernelKind::wendland_c2 : KernelKind::cubic_spline;
+  s.options.smoothing_length = p.get_real("h_factor") * dx;
+  s.options.alpha = p.get_real("alpha");
+  s.options.xsph_epsilon = p.get_real("xsph_epsilon");
+  s.options.free_surface_threshold = p.get_real("free_surface_threshold");
+  s.options.neighbor_skin = p.get_real("skin") * 2.0 * s.options.smoothing_length;
+  s.options.cfl = p.get_real("cfl");
+  s.gravity = Vec<D>::Zero();
+  s.gravity[up_axis<D>] = -p.get_real("gravity");
+  s.velocity_scale = std::sqrt(std::max(p.get_real("gravity"), 1e-3) * depth);
+
+  s.terms = {Term::pressure_force, Term::free_surface, Term::dummy_walls};
+  s.terms.insert(p.get_text("density") == "summation" ? Term::density_summation : Term::continuity);
+  if (s.fluid.dynamic_viscosity > 0.0) s.terms.insert(Term::laminar_viscosity);
+  if (s.options.alpha > 0.0) s.terms.insert(Term::artificial_viscosity);
+  if (s.options.xsph_epsilon > 0.0) s.terms.insert(Term::xsph);
+  if (p.get_real("gravity") > 0.0) s.terms.insert(Term::gravity);
+}
+
+template <int D>
+Real initial_density(const Scene<D>& s, const Parameters& p, const Vec<D>& x, Real surface) {
+  const Real rho0 = s.fluid.rest_density;
+  if (p.get_text("initial_pressure") == "zero") return rho0;
+  const Real pressure = rho0 * p.get_real("gravity") * std::max(0.0, surface - x[up_axis<D>]);
+  return rho0 + pressure / sq(s.fluid.sound_speed);  // Eq. 20 inverted
+}
+
+template <int D> Real max_fluid_coordinate(const ProbeContext<D>& c, int axis) {
+  Real best = -1e300;
+  for (Index i = 0; i < c.scene.n_moving; ++i)
+    if (c.scene.particles.kind[i] == Kind::fluid) best = std::max(best, c.position[i][axis]);
+  return best;
+}
+
+template <int D> Real fluid_volume(const ProbeContext<D>& c) {
+  Real v = 0.0;
+  for (Index i = 0; i < c.scene.n_moving; ++i)
+    if (c.scene.particles.kind[i] == Kind::fluid) v += c.scene.particles.mass[i] / c.density[i];
+  return v;
+}
+
+#define SPHFSI_INSTANTIATE(D)                                                                   \
+  template void setup_fluid<D>(Scene<D>&, const Parameters&, Real);                            \
+  template Real initial_density<D>(const Scene<D>&, const Parameters&, const Vec<D>&, Real);   \
+  template Real max_fluid_coordinate<D>(const ProbeContext<D>&, int);                          \
+  template Real fluid_volume<D>(const ProbeContext<D>&);
+SPHFSI_INSTANTIATE(2)
+SPHFSI_INSTANTIATE(3)
+#undef SPHFSI_INSTANTIATE
+
+}  // namespace sphfsi

@@ -1,0 +1,94 @@
+// dam-break: the Martin & Moyce (1952) column of height 2a and width a collapsing in a long tank.
+#include <algorithm>
+#include <cmath>
+
+#include "cases/common.hpp"
+#include "cases/registry.hpp"
+#include "src/io/reference_data.hpp"
+
+namespace sphfsi {
+namespace {
+
+void declare(Parameters& p) {
+  using C = Parameters::Check;
+  p.real("column_width", 0.1, "m", "width a of the water column", C::positive);
+  p.real("column_height", 0.2, "m", "height of the water column (2a in Martin & Moyce)", C::positive);
+  p.real("tank_length", 0.6, "m", "inner length of the tank", C::positive);
+  p.real("tank_height", 0.3, "m", "height of the tank walls", C::positive);
+  p.real("tank_width", 0.1, "m", "inner width of the tank across the flow (3D only)", C::positive);
+  p.set_default("t_end", "0.3");
+  p.set_default("frame_interval", "0.02");
+  p.set_default("probe_interval", "0.005");
+}
+
+template <int D> Scene<D> build(const Parameters& p) {
+  Scene<D> s;
+  s.case_name = "dam-break";
+  s.bodies = {"water", "tank"};
+  const Real dx = p.get_real("dx"), a = p.get_real("column_width"), H = p.get_real("column_height");
+  const Real L = p.get_real("tank_length"), wall = p.get_real("tank_height"), W = p.get_real("tank_width");
+  if (a >= L) throw InputError("column_width must be smaller than tank_length");
+  setup_fluid(s, p, H);
+  constexpr int up = up_axis<D>;
+  Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Constant(W);
+  hi[0] = L;
+  hi[up] = wall;
+  Vec<D> water_lo = Vec<D>::Constant(dx), water_hi = Vec<D>::Constant(W - dx);
+  water_hi[0] = a;
+  water_hi[up] = H;
+  const Real surface = std::floor(H / dx + 1e-6) * dx + 0.5 * dx;
+  const Real m = s.fluid.rest_density * std::pow(dx, D);
+  s.n_moving = add_block<D>(s.particles, water_lo, water_hi, dx, m,
+                            [&](const Vec<D>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
+  add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(p), m, s.fluid.rest_density, 1);
+  const Real margin = (wall_layers(p) + 1) * dx;
+  s.domain_min = lo - Vec<D>::Constant(margin);
+  s.domain_max = hi + Vec<D>::Constant(margin);
+  s.domain_max[up] = std::max(wall, 2.0 * H) + margin;
+  // Surge front: the leading fluid particle, measured from the back wall (x = 0). Fluid starts
+  // one spacing from the wall line and the wall layer's own half spacing stands in front of it,
+  // so x_front = a at t = 0.
+  s.probes.push_back({"surge_front_m", [](const ProbeContext<D>& c) { return max_fluid_coordinate(c, 0); }});
+  return s;
+}
+
+/// RMSE of Z = x/a against Martin & Moyce (a = 2.25 in series) at their T = t sqrt(2g/a) up to
+/// the end of the run and before the front reaches the far wall.
+nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
+  const Real a = p.get_real("column_width"), g = p.get_real("gravity"), L = p.get_real("tank_length");
+  const auto front = probes.column("surge_front_m");
+  std::vector<double> T, Z;
+  for (std::size_t k = 0; k < front.size(); ++k) {
+    T.push_back(probes.time[k] * std::sqrt(2.0 * g / a));
+    Z.push_back(front[k] / a);
+  }
+  nlohmann::json r = {{"front_Z_final", Z.back()}, {"front_T_final", T.back()}};
+  try {
+    const auto mm = read_reference("dam_break_2d/surge_front_martin_moyce1952_n2_2_a2.25in.csv");
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < mm.values[0].size(); ++k) {
+      const double Tk = mm.values[0][k];
+      if (Tk > T.back() || interpolate(T, Z, Tk) > 0.95 * L / a) continue;
+      sum += sq(interpolate(T, Z, Tk) - mm.values[1][k]);
+      ++n;
+    }
+    if (n > 0) {
+      r["front_rmse_Z_martin_moyce"] = std::sqrt(sum / n);
+      r["front_rmse_points"] = n;
+    }
+  } catch (const std::exception& e) {
+    r["front_rmse_Z_martin_moyce"] = nullptr;
+    r["reference_error"] = e.what();
+  }
+  return r;
+}
+
+}  // namespace
+
+CaseInfo dam_break_case() {
+  return {"dam-break", "Martin & Moyce dam break: column 2a x a collapsing in a tank (2D, 3D)",
+          declare, build<2>, build<3>, results};
+}
+
+}  // namespace sphfsi

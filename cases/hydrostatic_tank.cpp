@@ -1,0 +1,87 @@
+// hydrostatic-tank: water at rest in a box settles to hydrostatic pressure (2D and 3D).
+#include "cases/common.hpp"
+#include "cases/registry.hpp"
+
+namespace sphfsi {
+namespace {
+
+void declare(Parameters& p) {
+  using C = Parameters::Check;
+  p.real("tank_width", 0.1, "m", "inner width of the tank (each horizontal direction)", C::positive);
+  p.real("water_depth", 0.1, "m", "depth of the water", C::positive);
+  p.set_default("dx", "0.004");
+  p.set_default("t_end", "0.5");
+  p.set_default("frame_interval", "0.05");
+  p.set_default("probe_interval", "0.005");
+  p.set_default("initial_pressure", "zero");
+}
+
+template <int D> Scene<D> build(const Parameters& p) {
+  Scene<D> s;
+  s.case_name = "hydrostatic-tank";
+  s.bodies = {"water", "tank"};
+  const Real dx = p.get_real("dx"), width = p.get_real("tank_width"), depth = p.get_real("water_depth");
+  setup_fluid(s, p, depth);
+  Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Constant(width);
+  hi[up_axis<D>] = 1.5 * depth;
+  const Real m = s.fluid.rest_density * std::pow(dx, D);
+  Vec<D> water_lo = Vec<D>::Constant(dx), water_hi = Vec<D>::Constant(width - dx);
+  water_hi[up_axis<D>] = depth;
+  // The top particle row stands for water up to half a spacing above it.
+  const Real surface = std::floor(depth / dx + 1e-6) * dx + 0.5 * dx;
+  // The water's depth H: its volume over the floor area, which reaches half a spacing in from
+  // each wall line (the wall layer stands for the half spacing in front of it).
+  const Real floor_area = std::pow(width - dx, D - 1);
+  s.n_moving = add_block<D>(s.particles, water_lo, water_hi, dx, m,
+                            [&](const Vec<D>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
+  add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(p), m, s.fluid.rest_density, 1);
+  const Real margin = (wall_layers(p) + 1) * dx;
+  s.domain_min = lo - Vec<D>::Constant(margin);
+  s.domain_max = hi + Vec<D>::Constant(margin);
+  s.domain_max[up_axis<D>] = 3.0 * depth;
+
+  // Bottom pressure: the floor's wall layer under the middle half of the tank.
+  std::vector<Index> floor;
+  for (Index i = s.n_moving; i < s.particles.size(); ++i) {
+    const Vec<D>& x = s.particles.position[i];
+    bool middle = std::abs(x[up_axis<D>]) < 1e-9 * dx;
+    for (int d = 0; d < D; ++d)
+      if (d != up_axis<D>) middle = middle && x[d] > 0.25 * width && x[d] < 0.75 * width;
+    if (middle) floor.push_back(i);
+  }
+  s.probes.push_back({"bottom_pressure_Pa", [floor](const ProbeContext<D>& c) {
+                        Real sum = 0.0;
+                        for (Index i : floor) sum += c.pressure[i];
+                        return floor.empty() ? 0.0 : sum / Real(floor.size());
+                      }});
+  s.probes.push_back({"fluid_volume_m" + std::to_string(D), [](const ProbeContext<D>& c) { return fluid_volume(c); }});
+  // rho0 g H = the water's weight over the floor area (force balance, compression or not).
+  s.probes.push_back({"hydrostatic_pressure_Pa", [floor_area](const ProbeContext<D>& c) {
+                        Real mass = 0.0;
+                        for (Index i = 0; i < c.scene.n_moving; ++i) mass += c.scene.particles.mass[i];
+                        return mass * -c.scene.gravity[up_axis<D>] / floor_area;
+                      }});
+  return s;
+}
+
+nlohmann::json results(const ProbeTable& probes, const Parameters&) {
+  const auto p = probes.column("bottom_pressure_Pa");
+  const auto ref = probes.column("hydrostatic_pressure_Pa");
+  // Mean over the last fifth of the run: the remaining acoustic oscillation averages out.
+  const std::size_t n = p.size(), from = n - std::max<std::size_t>(1, n / 5);
+  Real mean = 0.0;
+  for (std::size_t k = from; k < n; ++k) mean += p[k];
+  mean /= Real(n - from);
+  return {{"bottom_pressure_Pa", mean},
+          {"hydrostatic_pressure_Pa", ref.back()},
+          {"bottom_pressure_relative_error", (mean - ref.back()) / ref.back()}};
+}
+
+}  // namespace
+
+CaseInfo hydrostatic_tank_case() {
+  return {"hydrostatic-tank", "water at rest in a box settles to hydrostatic pressure (2D, 3D)",
+          declare, build<2>, build<3>, results};
+}
+
+}  // namespace sphfsi

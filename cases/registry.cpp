@@ -1,0 +1,31 @@
+#include "cases/registry.hpp"
+
+#include "cases/common.hpp"
+
+namespace sphfsi {
+
+CaseInfo hydrostatic_tank_case();
+CaseInfo dam_break_case();
+CaseInfo gate_flow_case();
+
+const std::vector<CaseInfo>& all_cases() {
+  static const std::vector<CaseInfo> cases = {hydrostatic_tank_case(), dam_break_case(), gate_flow_case()};
+  return cases;
+}
+
+const CaseInfo& find_case(const std::string& name) {
+  for (const auto& c : all_cases())
+    if (c.name == name) return c;
+  std::string known;
+  for (const auto& c : all_cases()) known += (known.empty() ? "" : ", ") + c.name;
+  throw InputError("unknown case '" + name + "' (built-in cases: " + known + ")");
+}
+
+Parameters case_parameters(const CaseInfo& info) {
+  Parameters p;
+  declare_common_parameters(p);
+  info.declare(p);
+  return p;
+}
+
+}  // namespace sphfsi

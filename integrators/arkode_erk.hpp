@@ -1,0 +1,39 @@
+#pragma once
+#include <string>
+
+#include "integrators/integrator.hpp"
+
+namespace sphfsi {
+
+/// SUNDIALS ARKode ERKStep with one of its explicit Butcher tables, by name. Adaptive with a
+/// per-component absolute tolerance (atol times each field's natural scale) and the system's
+/// step limit as ARKode's explicit stability function; or at a fixed step.
+/// The caller's state buffer is wrapped by an N_Vector without copying.
+class ArkodeErk final : public Integrator {
+ public:
+  ArkodeErk(const std::string& table_name, const IntegratorSettings& settings);
+  ~ArkodeErk() override;
+  ArkodeErk(const ArkodeErk&) = delete;
+  ArkodeErk& operator=(const ArkodeErk&) = delete;
+
+  void initialize(OdeSystem& system, double t0, Real* y) override;
+  void advance_to(double t_out) override;
+  double time() const override { return t_; }
+  IntegratorStats stats() const override;
+  std::string name() const override { return "erk:" + table_; }
+  int order() const override { return order_; }
+
+  /// The explicit Butcher tables of the installed ARKode, by name.
+  static const std::vector<std::string>& table_names();
+
+  struct Impl;
+
+ private:
+  std::string table_;
+  IntegratorSettings settings_;
+  int order_ = 0;
+  double t_ = 0.0;
+  Impl* impl_ = nullptr;
+};
+
+}  // namespace sphfsi

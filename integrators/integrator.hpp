@@ -1,0 +1,45 @@
+#pragma once
+// What the run loop needs from a time integrator. Integrators see only an OdeSystem.
+#include <memory>
+#include <string>
+
+#include "src/core/ode_system.hpp"
+
+namespace sphfsi {
+
+struct IntegratorStats {
+  long steps = 0;              // accepted steps
+  long attempts = 0;           // steps tried (accepted + rejected)
+  long error_failures = 0;     // rejected by the error test
+  long stability_limited = 0;  // accepted steps whose size the stability limit set
+  long accuracy_limited = 0;   // accepted steps whose size the error controller set
+  long rhs_evaluations = 0;
+  double last_step = 0.0;      // [s]
+};
+
+/// Settings common to every integrator, from the case parameters.
+struct IntegratorSettings {
+  std::string spec = "pc";  // "pc" or "erk:TABLE_NAME"
+  double fixed_step = 0.0;  // > 0: fixed step [s]; 0: CFL limit (pc) or adaptive (erk)
+  double rtol = 1e-4;
+  double atol = 1e-4;       // times each component's natural scale
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  /// Starts from y at t0. The integrator keeps its own work vectors; y stays the caller's.
+  virtual void initialize(OdeSystem& system, double t0, Real* y) = 0;
+  /// Advances y to exactly t_out (interpolating where the method steps past it).
+  /// Throws DivergenceError naming the step and time when it cannot.
+  virtual void advance_to(double t_out) = 0;
+  virtual double time() const = 0;
+  virtual IntegratorStats stats() const = 0;
+  virtual std::string name() const = 0;
+  virtual int order() const = 0;
+};
+
+/// "pc" or "erk:NAME"; throws InputError for an unknown integrator or Butcher table.
+std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings);
+
+}  // namespace sphfsi

@@ -1,0 +1,35 @@
+#pragma once
+// What every pair term reads: the particle fields of the current state and the geometry of one
+// pair, computed once per pair by the pair loop.
+#include <vector>
+
+#include "src/core/types.hpp"
+
+namespace sphfsi {
+
+/// Read-only views of all N particles for one evaluation of f(t, y).
+template <int D> struct ParticleFields {
+  const Vec<D>* r;     // positions [m]
+  const Vec<D>* v;     // velocities [m/s] (zero for walls)
+  const Real* rho;     // densities [kg/m^3]
+  const Real* p;       // pressures [Pa]
+  const Real* m;       // masses [kg]
+  const Kind* kind;
+};
+
+/// Geometry of the pair (i, j): r_ij = r_i - r_j, d_ij = |r_ij|, W_ij, gradW_ij = grad_i W(r_ij).
+template <int D> struct PairGeom {
+  Vec<D> r_ij;
+  Real d_ij;
+  Real W_ij;
+  Vec<D> gradW_ij;
+};
+
+/// Rates gathered onto particle i over its neighbours.
+template <int D> struct RateAccumulator {
+  Vec<D> dvdt = Vec<D>::Zero();       // [m/s^2]
+  Real drhodt = 0.0;                  // [kg/m^3/s]
+  Vec<D> xsph_shift = Vec<D>::Zero(); // XSPH velocity correction, v_hat - v [m/s]
+};
+
+}  // namespace sphfsi

@@ -1,0 +1,15 @@
+#pragma once
+#include "rhs/pair_geometry.hpp"
+
+namespace sphfsi {
+
+/// Pressure force, METHOD.md Eq. 19 (first sum).
+///   dv_i/dt -= sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) gradW_ij                 [m s^-2]
+template <int D> struct PressureForce {
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
+                RateAccumulator<D>& acc) const {
+    acc.dvdt -= f.m[j] * (f.p[i] / sq(f.rho[i]) + f.p[j] / sq(f.rho[j])) * g.gradW_ij;
+  }
+};
+
+}  // namespace sphfsi

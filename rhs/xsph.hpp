@@ -1,0 +1,21 @@
+#pragma once
+#include "rhs/pair_geometry.hpp"
+
+namespace sphfsi {
+
+/// XSPH velocity for the position update, METHOD.md Eq. 41.
+///   v_hat_i = v_i - eps sum_j (m_j / rho_bar_ij) (v_i - v_j) W_ij
+/// Summed over neighbours of the same phase only (METHOD is silent; walls would drag the
+/// particles next to them, which the no-slip viscosity already does).
+template <int D> struct Xsph {
+  Real epsilon;
+  Kind phase;
+
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
+                RateAccumulator<D>& acc) const {
+    if (f.kind[j] != phase) return;
+    acc.xsph_shift -= epsilon * f.m[j] / (0.5 * (f.rho[i] + f.rho[j])) * g.W_ij * (f.v[i] - f.v[j]);
+  }
+};
+
+}  // namespace sphfsi

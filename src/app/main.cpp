@@ -1,0 +1,79 @@
+// sphfsi: the command line.
+//   sphfsi run CASE|FILE.toml [--out DIR] [--set key=value ...] [--integrator pc|erk:NAME]
+//              [--threads N] [--quiet] [--overwrite] [--no-plot]
+//   sphfsi cases [--parameters]
+//   sphfsi --version
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cases/registry.hpp"
+#include "src/app/runner.hpp"
+
+using namespace sphfsi;
+
+namespace {
+
+void list_cases(bool with_parameters) {
+  for (const auto& c : all_cases()) {
+    std::cout << c.name << "  " << c.description << "\n";
+    if (!with_parameters) continue;
+    const Parameters p = case_parameters(c);
+    for (const auto& e : p.entries())
+      std::cout << "    " << e.name << " = " << p.value_string(e) << (e.unit.empty() ? "" : " [" + e.unit + "]")
+                << "  " << e.description << "\n";
+  }
+}
+
+std::pair<std::string, std::string> split_setting(const std::string& s) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--set " + s + ": expected key=value");
+  return {s.substr(0, eq), s.substr(eq + 1)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sphfsi: SPH for free-surface flow, hypoelastic solids and their interaction"};
+  app.set_version_flag("--version", std::string("sphfsi ") + SPHFSI_VERSION);
+  app.require_subcommand(1);
+
+  RunOptions run;
+  std::vector<std::string> sets;
+  auto* run_cmd = app.add_subcommand("run", "run a built-in case or a TOML case file");
+  run_cmd->add_option("case", run.case_or_file, "case name (see `sphfsi cases`) or FILE.toml")->required();
+  run_cmd->add_option("--out", run.out_dir, "output folder (default runs/CASE)");
+  run_cmd->add_option("--set", sets, "override a parameter: key=value (repeatable)")->take_all();
+  run_cmd->add_option("--integrator", run.integrator, "pc or erk:TABLE_NAME");
+  run_cmd->add_option("--threads", run.threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--quiet", run.quiet, "no progress line or messages");
+  run_cmd->add_flag("--overwrite", run.overwrite, "replace a run already in the output folder");
+  bool no_plot = false;
+  run_cmd->add_flag("--no-plot", no_plot, "do not draw the plots at the end");
+
+  bool with_parameters = false;
+  auto* cases_cmd = app.add_subcommand("cases", "list the built-in cases");
+  cases_cmd->add_flag("--parameters", with_parameters, "also list each case's parameters and defaults");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "sphfsi: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    if (cases_cmd->parsed()) {
+      list_cases(with_parameters);
+      return 0;
+    }
+    for (const auto& s : sets) run.sets.push_back(split_setting(s));
+    run.plot = !no_plot;
+    return run_command(run);
+  } catch (const InputError& e) {
+    std::cerr << "sphfsi: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sphfsi: error: " << e.what() << "\n";
+    return 1;
+  }
+}

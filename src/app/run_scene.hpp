@@ -1,0 +1,213 @@
+#pragma once
+// The run loop of one scene: integrator steps to each output time, probes and frames written
+// there, run.json at the start, on failure and at the end.
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+
+#include "integrators/integrator.hpp"
+#include "rhs/sph_rhs.hpp"
+#include "src/app/runner.hpp"
+#include "src/io/hdf5_frames.hpp"
+#include "src/io/probes_csv.hpp"
+#include "src/io/run_record.hpp"
+
+namespace sphfsi {
+
+namespace detail {
+/// Output times k * interval in (0, t_end], and t_end itself.
+inline std::vector<double> output_times(double interval, double t_end) {
+  std::vector<double> t;
+  for (long k = 1;; ++k) {
+    const double tk = double(k) * interval;
+    if (tk > t_end * (1.0 + 1e-12)) break;
+    t.push_back(std::min(tk, t_end));
+  }
+  if (t.empty() || t.back() < t_end * (1.0 - 1e-12)) t.push_back(t_end);
+  return t;
+}
+inline bool due(const std::vector<double>& times, std::size_t& next, double t) {
+  if (next < times.size() && std::abs(times[next] - t) <= 1e-12 * std::max(1.0, t)) {
+    ++next;
+    return true;
+  }
+  return false;
+}
+nlohmann::json stats_json(const IntegratorStats& s);
+void run_plot_script(const std::string& dir, bool quiet);
+}  // namespace detail
+
+template <int D> int run_scene(const RunSetup& setup) {
+  using clock = std::chrono::steady_clock;
+  const auto wall_start = clock::now();
+  const Parameters& p = setup.parameters;
+  const RunOptions& o = setup.options;
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+
+  const Scene<D> scene = [&] {
+    if constexpr (D == 2) return setup.info->build_2d(p);
+    else return setup.info->build_3d(p);
+  }();
+  check_inside_domain(scene);
+
+  IntegratorSettings settings;
+  settings.spec = p.get_text("integrator");
+  settings.fixed_step = p.get_real_or_auto("dt").value_or(0.0);
+  settings.rtol = p.get_real("rtol");
+  settings.atol = p.get_real("atol");
+  if (scene.has(Term::density_summation) && settings.spec != "pc")
+    throw InputError("density = summation works with the pc integrator only");
+  auto integrator = make_integrator(settings);
+
+  SphRhs<D> rhs(scene);
+  std::vector<Real> y(rhs.size());
+  rhs.initial_state(y.data());
+  const std::string dir = o.out_dir;
+
+  // The run record: everything needed to reproduce the run, rewritten as the run goes.
+  nlohmann::json record;
+  record["case"] = scene.case_name;
+  record["version"] = SPHFSI_VERSION;
+  record["parameters"] = p.to_json();
+  record["dimension"] = D;
+  record["threads"] = omp_get_max_threads();
+  record["integrator"] = {{"name", integrator->name()}, {"order", integrator->order()},
+                          {"fixed_step_s", settings.fixed_step}, {"rtol", settings.rtol}, {"atol", settings.atol}};
+  nlohmann::json bodies = nlohmann::json::array();
+  std::map<int, long> per_body;
+  for (auto b : scene.particles.body) ++per_body[b];
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b)
+    bodies.push_back({{"index", b}, {"name", scene.bodies[b]}, {"particles", per_body[int(b)]}});
+  record["bodies"] = bodies;
+  record["particles"] = {{"total", scene.particles.size()}, {"moving", scene.n_moving}};
+  nlohmann::json terms = nlohmann::json::array();
+  for (Term t : scene.terms) terms.push_back(term_name(t));
+  record["terms"] = terms;
+  record["smoothing_length_m"] = scene.options.smoothing_length;
+  record["sound_speed_mps"] = scene.fluid.sound_speed;
+  record["status"] = "running";
+  write_json_atomic(dir + "/run.json", record);
+
+  std::vector<std::string> names;
+  for (const auto& pr : scene.probes) names.push_back(pr.name);
+  ProbeTable table;
+  table.names = names;
+  ProbeWriter probes;
+  probes.open(dir + "/probes.csv", names);
+  FrameWriter frames;
+  frames.open(dir);
+
+  auto write_outputs = [&](double t, bool probe, bool frame) {
+    rhs.unpack(y.data());
+    const Real* rho = y.data() + rhs.layout().density_offset();
+    if (probe) {
+      ProbeContext<D> ctx{scene, t, rhs.positions(), rhs.velocities(), rho, rhs.pressures()};
+      std::vector<double> row;
+      for (const auto& pr : scene.probes) row.push_back(pr.evaluate(ctx));
+      probes.write(t, row);
+      table.time.push_back(t);
+      table.rows.push_back(row);
+    }
+    if (frame) {
+      FrameData f;
+      f.time = t;
+      f.count = std::size_t(scene.particles.size());
+      f.position.assign(3 * f.count, 0.0);
+      f.velocity.assign(3 * f.count, 0.0);
+      for (std::size_t i = 0; i < f.count; ++i)
+        for (int d = 0; d < D; ++d) {
+          f.position[3 * i + d] = rhs.positions()[i][d];
+          f.velocity[3 * i + d] = rhs.velocities()[i][d];
+        }
+      f.pressure = rhs.pressures();
+      f.density.assign(rho, rho + f.count);
+      for (std::size_t i = 0; i < f.count; ++i) {
+        f.body.push_back(scene.particles.body[i]);
+        f.kind.push_back(int(scene.particles.kind[i]));
+      }
+      frames.write(f);
+    }
+  };
+
+  const double t_end = p.get_real("t_end");
+  const auto frame_times = detail::output_times(p.get_real("frame_interval"), t_end);
+  const auto probe_times = detail::output_times(p.get_real("probe_interval"), t_end);
+  std::vector<double> events(frame_times);
+  events.insert(events.end(), probe_times.begin(), probe_times.end());
+  std::sort(events.begin(), events.end());
+  events.erase(std::unique(events.begin(), events.end(),
+                           [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, a); }),
+               events.end());
+
+  const bool progress = !o.quiet && isatty(STDERR_FILENO);
+  std::string status = "completed";
+  int exit_code = 0;
+  double t = 0.0;
+  auto last_progress = clock::now();
+  try {
+    integrator->initialize(rhs, 0.0, y.data());
+    write_outputs(0.0, true, true);
+    std::size_t next_frame = 0, next_probe = 0;
+    for (double t_event : events) {
+      integrator->advance_to(t_event);
+      t = t_event;
+      const bool frame = detail::due(frame_times, next_frame, t), probe = detail::due(probe_times, next_probe, t);
+      write_outputs(t, probe, frame);
+      if (progress && std::chrono::duration<double>(clock::now() - last_progress).count() > 0.5) {
+        last_progress = clock::now();
+        const double wall = std::chrono::duration<double>(clock::now() - wall_start).count();
+        const long steps = integrator->stats().steps;
+        std::fprintf(stderr, "\r%s: t = %.4f / %.4f s  step %ld  %.0f steps/s  ETA %.0f s   ",
+                     scene.case_name.c_str(), t, t_end, steps, steps / wall, wall * (t_end - t) / t);
+      }
+    }
+  } catch (const DivergenceError& e) {
+    status = std::string("failed: ") + e.what();
+    exit_code = 3;
+  }
+  if (progress) std::fprintf(stderr, "\n");
+  frames.close();
+
+  const double wall = std::chrono::duration<double>(clock::now() - wall_start).count();
+  const IntegratorStats stats = integrator->stats();
+  record["status"] = status;
+  record["simulated_time_s"] = t;
+  record["steps"] = stats.steps;
+  record["frames"] = frames.frames_written();
+  record["wall_time_s"] = wall;
+  record["integrator"]["statistics"] = detail::stats_json(stats);
+  record["integrator"]["statistics"]["rhs_seconds"] = rhs.seconds();
+  record["integrator"]["statistics"]["integrator_seconds"] = std::max(0.0, wall - rhs.seconds());
+  record["integrator"]["statistics"]["rhs_calls_total"] = rhs.evaluations();
+  record["neighbor_list"] = {{"builds", rhs.neighbor_builds()}, {"pairs", rhs.neighbor_pairs()}};
+  record["particle_steps_per_second"] = wall > 0 ? double(scene.n_moving) * double(stats.steps) / wall : 0.0;
+  if (!table.rows.empty()) {
+    try {
+      record["results"] = setup.info->results(table, p);
+    } catch (const std::exception& e) {
+      record["results"] = {{"error", e.what()}};
+    }
+  }
+  write_json_atomic(dir + "/run.json", record);
+  if (exit_code != 0) {
+    std::cerr << "sphfsi: run diverged: " << status.substr(8) << "\n";
+    return exit_code;
+  }
+  if (o.plot) detail::run_plot_script(dir, o.quiet);
+  if (!o.quiet) std::cerr << "sphfsi: " << scene.case_name << " completed in " << wall << " s, results in " << dir << "\n";
+  return 0;
+}
+
+}  // namespace sphfsi
+
+namespace sphfsi {
+// Instantiated in runner_2d.cpp and runner_3d.cpp.
+extern template int run_scene<2>(const RunSetup&);
+extern template int run_scene<3>(const RunSetup&);
+}  // namespace sphfsi

@@ -1,0 +1,89 @@
+#include "src/app/runner.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "src/app/run_scene.hpp"
+#include "src/io/case_file.hpp"
+
+namespace sphfsi {
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Refuses a folder that holds another run unless --overwrite; then clears our files in it.
+void prepare_output(const std::string& dir, bool overwrite) {
+  const char* ours[] = {"run.json", "probes.csv", "frames.h5", "frames.xdmf"};
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError("output path " + dir + " is not a folder");
+  bool holds_run = false;
+  for (const char* f : ours) holds_run = holds_run || fs::exists(fs::path(dir) / f);
+  if (holds_run && !overwrite)
+    throw InputError("output folder " + dir + " holds another run (use --overwrite to replace it)");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("cannot create output folder " + dir + ": " + ec.message());
+  for (const char* f : ours) fs::remove(fs::path(dir) / f, ec);
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == ".png") fs::remove(entry.path(), ec);
+  // Fail now, not after the run, if the folder cannot be written.
+  const fs::path probe = fs::path(dir) / ".write-test";
+  if (!std::ofstream(probe)) throw InputError("output folder " + dir + " is not writable");
+  fs::remove(probe, ec);
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o) {
+  RunSetup setup{nullptr, {}, o};
+  std::vector<std::pair<std::string, std::string>> settings;
+  const bool is_file = o.case_or_file.size() > 5 && o.case_or_file.ends_with(".toml");
+  std::string case_name = o.case_or_file;
+  if (is_file) {
+    CaseFile file = read_case_file(o.case_or_file);
+    case_name = file.case_name;
+    for (auto& kv : file.settings) settings.emplace_back(kv.first, kv.second);
+  }
+  setup.info = &find_case(case_name);
+  setup.parameters = case_parameters(*setup.info);
+  for (const auto& [k, v] : settings) setup.parameters.set(k, v, o.case_or_file);
+  for (const auto& [k, v] : o.sets) setup.parameters.set(k, v, "--set");
+  if (!o.integrator.empty()) setup.parameters.set("integrator", o.integrator, "--integrator");
+  if (setup.options.out_dir.empty()) setup.options.out_dir = "runs/" + case_name;
+  prepare_output(setup.options.out_dir, o.overwrite);
+
+  const long dim = setup.parameters.get_integer("dim");
+  if (dim == 2) return run_scene<2>(setup);
+  if (dim == 3) {
+    if (!setup.info->build_3d) throw InputError("case '" + case_name + "' runs in 2D only (dim = 2)");
+    return run_scene<3>(setup);
+  }
+  throw InputError("dim = " + std::to_string(dim) + ": must be 2 or 3");
+}
+
+}  // namespace sphfsi
+
+namespace sphfsi::detail {
+
+nlohmann::json stats_json(const IntegratorStats& s) {
+  return {{"steps", s.steps},
+          {"attempts", s.attempts},
+          {"rejected_error", s.error_failures},
+          {"stability_limited_steps", s.stability_limited},
+          {"accuracy_limited_steps", s.accuracy_limited},
+          {"rhs_evaluations", s.rhs_evaluations},
+          {"last_step_s", s.last_step}};
+}
+
+/// The plots of a finished run (analysis/plot_run.py); a missing Python or library is a warning.
+void run_plot_script(const std::string& dir, bool quiet) {
+  const char* env = std::getenv("SPHFSI_PYTHON");
+  const std::string python = env ? env : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+  const std::string cmd = python + " '" + std::string(SPHFSI_SOURCE_DIR) + "/analysis/plot_run.py' '" + dir +
+                          "'" + (quiet ? " >/dev/null 2>&1" : "");
+  if (std::system(cmd.c_str()) != 0 && !quiet)
+    std::cerr << "sphfsi: warning: plotting failed (" << cmd << ")\n";
+}
+
+}  // namespace sphfsi::detail

@@ -1,0 +1,33 @@
+#pragma once
+// `sphfsi run`: from a case (or case file) and overrides to a finished run folder.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cases/registry.hpp"
+
+namespace sphfsi {
+
+struct RunOptions {
+  std::string case_or_file;                                  // built-in case name or FILE.toml
+  std::string out_dir;                                       // default runs/CASE
+  std::vector<std::pair<std::string, std::string>> sets;     // --set key=value, in order
+  std::string integrator;                                    // --integrator (overrides the case file)
+  int threads = 0;                                           // 0: OpenMP's default
+  bool quiet = false;
+  bool overwrite = false;
+  bool plot = true;
+};
+
+/// Exit codes: 0 completed, 2 bad input, 3 the run diverged.
+int run_command(const RunOptions& options);
+
+/// What a run hands the dimension-specific driver.
+struct RunSetup {
+  const CaseInfo* info;
+  Parameters parameters;
+  RunOptions options;
+};
+template <int D> int run_scene(const RunSetup& setup);
+
+}  // namespace sphfsi

@@ -1,0 +1,33 @@
+#pragma once
+// The contract between physics and integrators: y' = f(t, y) over a flat state vector.
+// rhs/ implements it, integrators/ drive it; neither knows the other.
+#include <cstddef>
+
+#include "src/core/types.hpp"
+
+namespace sphfsi {
+
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+
+  virtual std::size_t size() const = 0;
+  /// ydot = f(t, y). Throws DivergenceError when the state is no longer physical.
+  virtual void rhs(Real t, const Real* y, Real* ydot) = 0;
+  /// The largest step the explicit stability limits allow at (t, y), from the rates of the most
+  /// recent rhs() call.
+  virtual Real max_stable_step(Real t, const Real* y) = 0;
+  /// Natural size of each component (for per-field absolute tolerances); scale[i] > 0.
+  virtual void component_scales(Real* scale) const = 0;
+
+  /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate, where the system may apply
+  /// a semi-implicit update to some fields (METHOD Eq. 28) ...
+  virtual void increment(const Real* y0, Real dt, const Real* rate, Real* y_out) {
+    for (std::size_t k = 0; k < size(); ++k) y_out[k] = y0[k] + dt * rate[k];
+  }
+  /// ... and replace fields that are recomputed from the others after each stage (density
+  /// summation, METHOD Eq. 17).
+  virtual void finish_stage(Real /*t*/, Real* /*y*/) {}
+};
+
+}  // namespace sphfsi

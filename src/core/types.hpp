@@ -1,0 +1,35 @@
+#pragma once
+// Basic numeric types shared by every layer: double precision, Eigen fixed-size vectors.
+#include <Eigen/Core>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace sphfsi {
+
+using Real = double;
+using Index = std::int32_t;
+
+template <int D> using Vec = Eigen::Matrix<Real, D, 1>;
+template <int D> using Mat = Eigen::Matrix<Real, D, D>;
+
+inline constexpr Real sq(Real x) { return x * x; }
+
+/// Which axis points up: y in 2D, z in 3D. Gravity acts along -up.
+template <int D> inline constexpr int up_axis = D - 1;
+
+/// The kind of a particle, as written to frames (`kind` dataset).
+enum class Kind : std::uint8_t { fluid = 0, wall = 1, solid = 2 };
+
+/// Bad input from the user: the program prints the message and exits with code 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// A run that stopped being physical (NaN, particles leaving the domain, integrator failure):
+/// exit code 3.
+struct DivergenceError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace sphfsi

@@ -1,0 +1,20 @@
+#include "src/io/run_record.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace sphfsi {
+
+void write_json_atomic(const std::string& path, const nlohmann::json& record) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << record.dump(2) << '\n';
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp + " (disk full?)");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace sphfsi

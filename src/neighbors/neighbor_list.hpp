@@ -1,0 +1,84 @@
+#pragma once
+// Verlet neighbour list with a skin. Built from a cell list with radius cutoff + skin; stays
+// valid while no moving particle has moved more than skin/2 since the build, so it holds every
+// pair within the cutoff for any trial state an integrator evaluates in between.
+// Each particle's neighbours are sorted by index: the sums over a list are then the same
+// whenever the list was rebuilt (pairs beyond the cutoff are skipped by the pair loop).
+// Pairs of two fixed particles (wall-wall) are left out: nothing acts between them.
+#include <algorithm>
+#include <vector>
+
+#include "src/neighbors/cell_list.hpp"
+
+namespace sphfsi {
+
+template <int D> class NeighborList {
+ public:
+  NeighborList(const Vec<D>& domain_min, const Vec<D>& domain_max, Real cutoff, Real skin)
+      : cells_(domain_min, domain_max, cutoff + skin), cutoff_(cutoff), skin_(skin) {}
+
+  /// Rebuilds the list when needed; returns true if it did. Particles [0, n_moving) move.
+  bool update(const std::vector<Vec<D>>& r, Index n_moving) {
+    if (!needs_rebuild(r, n_moving)) return false;
+    build(r, n_moving);
+    return true;
+  }
+
+  void build(const std::vector<Vec<D>>& r, Index n_moving) {
+    const Index n = Index(r.size());
+    cells_.bin(r);
+    const Real rc2 = sq(cutoff_ + skin_);
+    start_.assign(std::size_t(n) + 1, 0);
+    auto for_each_pair = [&](Index i, auto&& emit) {
+      cells_.for_each_near(r[i], [&](Index j) {
+        if (j == i || (i >= n_moving && j >= n_moving)) return;
+        if ((r[i] - r[j]).squaredNorm() < rc2) emit(j);
+      });
+    };
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      Index count = 0;
+      for_each_pair(i, [&](Index) { ++count; });
+      start_[i + 1] = count;
+    }
+    for (Index i = 0; i < n; ++i) start_[i + 1] += start_[i];
+    neighbors_.resize(std::size_t(start_[n]));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      Index* out = neighbors_.data() + start_[i];
+      Index k = 0;
+      for_each_pair(i, [&](Index j) { out[k++] = j; });
+      std::sort(out, out + k);
+    }
+    built_at_.assign(r.begin(), r.begin() + n_moving);
+    ++builds_;
+  }
+
+  const Index* begin(Index i) const { return neighbors_.data() + start_[i]; }
+  const Index* end(Index i) const { return neighbors_.data() + start_[i + 1]; }
+  Index count(Index i) const { return start_[i + 1] - start_[i]; }
+  std::size_t total_pairs() const { return neighbors_.size(); }
+  Real cutoff() const { return cutoff_; }
+  long builds() const { return builds_; }
+
+ private:
+  bool needs_rebuild(const std::vector<Vec<D>>& r, Index n_moving) const {
+    if (builds_ == 0 || Index(built_at_.size()) != n_moving || start_.size() != r.size() + 1)
+      return true;
+    const Real limit2 = sq(0.5 * skin_);
+    bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved)
+    for (Index i = 0; i < n_moving; ++i)
+      // A NaN displacement also forces a rebuild, whose domain check then reports it.
+      if (!((r[i] - built_at_[i]).squaredNorm() <= limit2)) moved = true;
+    return moved;
+  }
+
+  CellList<D> cells_;
+  Real cutoff_, skin_;
+  std::vector<Index> start_, neighbors_;
+  std::vector<Vec<D>> built_at_;
+  long builds_ = 0;
+};
+
+}  // namespace sphfsi

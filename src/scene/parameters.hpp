@@ -1,0 +1,65 @@
+#pragma once
+// A case's parameters: typed, with defaults, units and checks. Case files and --set key=value
+// fill them; unknown keys, wrong types and impossible values are InputErrors naming the key.
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "src/core/types.hpp"
+
+namespace sphfsi {
+
+class Parameters {
+ public:
+  enum class Type { real, real_or_auto, integer, boolean, text };
+  enum class Check { any, positive, non_negative, unit_interval };
+
+  struct Entry {
+    std::string name, description, unit;
+    Type type;
+    Check check = Check::any;
+    std::vector<std::string> choices;  // text: allowed values (empty = any)
+    // Current value: a number (real, integer, boolean) or text ("auto" for real_or_auto).
+    double number = 0.0;
+    std::string text;
+    bool changed = false;  // set by a case file or --set
+  };
+
+  void real(const std::string& name, double value, const std::string& unit,
+            const std::string& description, Check check = Check::any);
+  /// "auto" or a number of seconds/metres/...; value < 0 declares the default "auto".
+  void real_or_auto(const std::string& name, std::optional<double> value, const std::string& unit,
+                    const std::string& description, Check check = Check::positive);
+  void integer(const std::string& name, long value, const std::string& description,
+               Check check = Check::positive);
+  void boolean(const std::string& name, bool value, const std::string& description);
+  void text(const std::string& name, const std::string& value, const std::string& description,
+            std::vector<std::string> choices = {});
+  /// Changes a declared default (a case overriding a common parameter).
+  void set_default(const std::string& name, const std::string& value);
+
+  /// Sets from the textual form (as in --set key=value); `source` names where it came from.
+  void set(const std::string& name, const std::string& value, const std::string& source);
+  bool has(const std::string& name) const { return index_.count(name) > 0; }
+
+  double get_real(const std::string& name) const;
+  std::optional<double> get_real_or_auto(const std::string& name) const;
+  long get_integer(const std::string& name) const;
+  bool get_bool(const std::string& name) const;
+  const std::string& get_text(const std::string& name) const;
+  bool changed(const std::string& name) const { return entry(name).changed; }
+
+  const std::vector<Entry>& entries() const { return entries_; }
+  nlohmann::json to_json() const;
+  std::string value_string(const Entry& e) const;
+
+ private:
+  Entry& declare(Entry e);
+  const Entry& entry(const std::string& name) const;
+  std::vector<Entry> entries_;
+  std::map<std::string, std::size_t> index_;
+};
+
+}  // namespace sphfsi

@@ -1,0 +1,107 @@
+#pragma once
+// A scene: the bodies, materials and particles a case builds, and the terms it switches on.
+// Plain data: the right-hand side reads it, cases build it.
+#include <functional>
+#include <sstream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "src/core/particles.hpp"
+
+namespace sphfsi {
+
+/// The physical terms a scene can switch on (METHOD.md section in brackets).
+enum class Term {
+  continuity,            // Eq. 18
+  density_summation,     // Eq. 17 (predictor-corrector only), replaces continuity for fluid
+  pressure_force,        // Eq. 19, first sum
+  laminar_viscosity,     // Eq. 19, second sum
+  artificial_viscosity,  // Eq. 22
+  xsph,                  // Eq. 41
+  free_surface,          // §3
+  dummy_walls,           // §3
+  gravity,
+};
+inline const char* term_name(Term t) {
+  switch (t) {
+    case Term::continuity: return "continuity";
+    case Term::density_summation: return "density_summation";
+    case Term::pressure_force: return "pressure_force";
+    case Term::laminar_viscosity: return "laminar_viscosity";
+    case Term::artificial_viscosity: return "artificial_viscosity";
+    case Term::xsph: return "xsph";
+    case Term::free_surface: return "free_surface";
+    case Term::dummy_walls: return "dummy_walls";
+    case Term::gravity: return "gravity";
+  }
+  return "?";
+}
+
+enum class KernelKind { cubic_spline, wendland_c2 };
+
+struct FluidMaterial {
+  Real rest_density = 1000.0;   // rho0 [kg/m^3]
+  Real sound_speed = 0.0;       // c0 [m/s], c0^2 = beta / rho0 (Eq. 20)
+  Real dynamic_viscosity = 0.0; // mu [Pa s]
+};
+
+struct SphOptions {
+  KernelKind kernel = KernelKind::cubic_spline;
+  Real smoothing_length = 0.0;          // h [m]
+  Real alpha = 0.0;                     // artificial viscosity (Eq. 22)
+  Real xsph_epsilon = 0.5;              // Eq. 41
+  Real free_surface_threshold = 0.93;   // rho < threshold * rho0  =>  P = 0
+  Real neighbor_skin = 0.0;             // Verlet skin [m]
+  Real cfl = 0.2;                       // C_cfl of the step limits (§5a)
+};
+
+template <int D> struct ProbeContext;
+
+template <int D> struct Probe {
+  std::string name;  // CSV column, SI unit in the name
+  std::function<Real(const ProbeContext<D>&)> evaluate;
+};
+
+template <int D> struct Scene {
+  std::string case_name;
+  ParticleSet<D> particles;
+  Index n_moving = 0;               // particles [0, n_moving) move; the rest are fixed walls
+  std::vector<std::string> bodies;  // body names, indexed by ParticleSet::body
+  Vec<D> domain_min, domain_max;    // particles outside this box end the run
+  Real spacing = 0.0;               // dx [m]
+  FluidMaterial fluid;
+  SphOptions options;
+  Vec<D> gravity = Vec<D>::Zero();
+  std::set<Term> terms;
+  Real velocity_scale = 1.0;        // sqrt(g H): scale of velocity errors [m/s]
+  std::vector<Probe<D>> probes;
+
+  bool has(Term t) const { return terms.count(t) > 0; }
+};
+
+/// What a probe sees: the current state of every particle.
+template <int D> struct ProbeContext {
+  const Scene<D>& scene;
+  Real time;
+  const std::vector<Vec<D>>& position;
+  const std::vector<Vec<D>>& velocity;
+  const Real* density;
+  const std::vector<Real>& pressure;
+};
+
+/// Throws InputError if a particle of the scene lies outside its domain.
+template <int D> void check_inside_domain(const Scene<D>& s) {
+  const auto& P = s.particles;
+  for (Index i = 0; i < P.size(); ++i) {
+    const Vec<D>& x = P.position[i];
+    if ((x.array() < s.domain_min.array()).any() || (x.array() > s.domain_max.array()).any()) {
+      std::ostringstream msg;
+      msg << "particle " << i << " (" << s.bodies[P.body[i]] << ") at (" << x.transpose()
+          << ") lies outside the domain [" << s.domain_min.transpose() << "] - [" << s.domain_max.transpose() << "]";
+      throw InputError(msg.str());
+    }
+  }
+}
+
+}  // namespace sphfsi
