@@ -21,7 +21,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(sphfsi_warnings INTERFACE)
-target_compile_options(sphfsi_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(sphfsi_warnings INTERFACE -Wall -Wextra -Wpedantic
+  # sqrt without the errno branch; IEEE results are unchanged.
+  -fno-math-errno)
 if(SPHFSI_NATIVE)
   target_compile_options(sphfsi_warnings INTERFACE -march=native)
 endif()

@@ -68,11 +68,18 @@ Scene<2> build(const Parameters& p) {
                       }});
   s.probes.push_back({"surge_front_m", [](const ProbeContext<2>& c) { return max_fluid_coordinate(c, 0); }});
   s.probes.push_back({"water_volume_m2", [](const ProbeContext<2>& c) { return fluid_volume(c); }});
+  s.probes.push_back({"upstream_volume_m2", [x_gate](const ProbeContext<2>& c) {
+                        Real v = 0.0;
+                        for (Index i = 0; i < c.scene.n_moving; ++i)
+                          if (c.position[i][0] < x_gate) v += c.scene.particles.mass[i] / c.density[i];
+                        return v;
+                      }});
   return s;
 }
 
-/// Volume conservation and the discharge against the sluice-gate formula q = Cd a sqrt(2 g h),
-/// h the upstream water level: Cd from the mean over t >= 0.05 s (after the start-up).
+/// Volume conservation; the discharge against the sluice-gate formula q = Cd a sqrt(2 g h), h the
+/// upstream water level (Cd: the mean over t >= 0.05 s, after the start-up); and the discharge
+/// probe checked against the volume that left the reservoir (trapezoidal integral of q).
 nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
   const auto q = probes.column("discharge_m2ps"), h = probes.column("water_level_m");
   const auto volume = probes.column("water_volume_m2"), front = probes.column("surge_front_m");
@@ -85,7 +92,12 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
     cd_sum += q[k] / (a * std::sqrt(2.0 * g * h[k]));
     ++n;
   }
+  const auto upstream = probes.column("upstream_volume_m2");
+  double outflow = 0.0;
+  for (std::size_t k = 1; k < q.size(); ++k) outflow += 0.5 * (q[k] + q[k - 1]) * (probes.time[k] - probes.time[k - 1]);
   nlohmann::json r = {{"volume_change_relative", volume.back() / volume.front() - 1.0},
+                      {"discharged_volume_m2", outflow},
+                      {"reservoir_volume_loss_m2", upstream.front() - upstream.back()},
                       {"surge_front_final_m", front.back()},
                       {"water_level_final_m", h.back()}};
   if (n > 0) {

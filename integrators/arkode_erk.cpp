@@ -22,6 +22,47 @@ const std::vector<std::string>& ArkodeErk::table_names() {
   return names;
 }
 
+namespace {
+
+/// SUNDIALS before 6.6 (LLNL/sundials issue #311, fixed by PR #324) treats every table with
+/// c_s = 1 as first-same-as-last and reuses its last stage as f(y_{n+1}), which is wrong where
+/// the last row of A is not b: Heun-Euler, the ARK*_ERK tables and Verner 8-5-6 lose their
+/// order (Verner falls to order 3). Such a table gets one more stage with A row = b, b = d = 0:
+/// the method is unchanged, the stage is exactly f(y_{n+1}), the reuse becomes right, and the
+/// cost is the one evaluation a correct non-FSAL step needs anyway.
+bool needs_fsal_stage(ARKodeButcherTable t) {
+#if SUNDIALS_VERSION_MAJOR > 6 || (SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR >= 6)
+  (void)t;
+  return false;
+#else
+  const int s = t->stages;
+  if (t->c[s - 1] != 1.0) return false;
+  for (int j = 0; j < s; ++j)
+    if (t->A[s - 1][j] != t->b[j]) return true;
+  return false;
+#endif
+}
+
+ARKodeButcherTable with_fsal_stage(ARKodeButcherTable t) {
+  const int s = t->stages;
+  ARKodeButcherTable u = ARKodeButcherTable_Alloc(s + 1, t->d != nullptr);
+  u->q = t->q;
+  u->p = t->p;
+  for (int i = 0; i < s; ++i) {
+    u->c[i] = t->c[i];
+    u->b[i] = t->b[i];
+    if (t->d) u->d[i] = t->d[i];
+    for (int j = 0; j < s; ++j) u->A[i][j] = t->A[i][j];
+  }
+  u->c[s] = 1.0;
+  u->b[s] = 0.0;
+  if (t->d) u->d[s] = 0.0;
+  for (int j = 0; j < s; ++j) u->A[s][j] = t->b[j];
+  return u;
+}
+
+}  // namespace
+
 struct ArkodeErk::Impl {
   SUNContext context = nullptr;
   N_Vector y = nullptr;
@@ -72,6 +113,7 @@ ArkodeErk::ArkodeErk(const std::string& table_name, const IntegratorSettings& se
   }
   ARKodeButcherTable table = ARKodeButcherTable_LoadERKByName(table_name.c_str());
   order_ = table->q;
+  fsal_stage_added_ = needs_fsal_stage(table);
   ARKodeButcherTable_Free(table);
 }
 
@@ -90,7 +132,15 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
   if (!m.mem) throw std::runtime_error("ERKStepCreate failed");
   m.check(ERKStepSetErrHandlerFn(m.mem, &Impl::error_handler, &m), "SetErrHandlerFn");
   m.check(ERKStepSetUserData(m.mem, &m), "SetUserData");
-  m.check(ERKStepSetTableName(m.mem, table_.c_str()), "SetTableName");
+  ARKodeButcherTable table = ARKodeButcherTable_LoadERKByName(table_.c_str());
+  if (fsal_stage_added_) {
+    ARKodeButcherTable completed = with_fsal_stage(table);
+    ARKodeButcherTable_Free(table);
+    table = completed;
+  }
+  const int flag = ERKStepSetTable(m.mem, table);  // ERKStep keeps its own copy
+  ARKodeButcherTable_Free(table);
+  m.check(flag, "SetTable");
   m.check(ERKStepSetMaxNumSteps(m.mem, 1000000000L), "SetMaxNumSteps");
   if (settings_.fixed_step > 0.0) {
     m.check(ERKStepSetFixedStep(m.mem, settings_.fixed_step), "SetFixedStep");

@@ -22,6 +22,12 @@ class ArkodeErk final : public Integrator {
   IntegratorStats stats() const override;
   std::string name() const override { return "erk:" + table_; }
   int order() const override { return order_; }
+  std::string notes() const override {
+    return fsal_stage_added_ ? "extra FSAL stage added (SUNDIALS < 6.6 FSAL bug, LLNL/sundials#311)" : "";
+  }
+
+  /// Whether the table got an extra stage to work around the FSAL bug of SUNDIALS < 6.6.
+  bool fsal_stage_added() const { return fsal_stage_added_; }
 
   /// The explicit Butcher tables of the installed ARKode, by name.
   static const std::vector<std::string>& table_names();
@@ -32,6 +38,7 @@ class ArkodeErk final : public Integrator {
   std::string table_;
   IntegratorSettings settings_;
   int order_ = 0;
+  bool fsal_stage_added_ = false;
   double t_ = 0.0;
   Impl* impl_ = nullptr;
 };

@@ -37,6 +37,8 @@ class Integrator {
   virtual IntegratorStats stats() const = 0;
   virtual std::string name() const = 0;
   virtual int order() const = 0;
+  /// Anything a reader of the run record should know about how the method ran.
+  virtual std::string notes() const { return ""; }
 };
 
 /// "pc" or "erk:NAME"; throws InputError for an unknown integrator or Butcher table.

@@ -17,8 +17,8 @@ template <int D> struct ArtificialViscosity {
     const Real vr = (f.v[i] - f.v[j]).dot(g.r_ij);
     if (vr >= 0.0) return;
     const Real h = smoothing_length;
-    const Real mu_ij = h * vr / (sq(g.d_ij) + 0.01 * h * h);
-    const Real Pi_ij = -alpha * sound_speed * mu_ij / (0.5 * (f.rho[i] + f.rho[j]));
+    const Real mu_ij = h * vr * g.inv_r2_eta2;  // 0.01 h^2 = eta^2
+    const Real Pi_ij = -2.0 * alpha * sound_speed * mu_ij * g.inv_rho_sum;
     acc.dvdt -= f.m[j] * Pi_ij * g.gradW_ij;
   }
 };

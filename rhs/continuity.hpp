@@ -8,7 +8,7 @@ namespace sphfsi {
 template <int D> struct Continuity {
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                 RateAccumulator<D>& acc) const {
-    acc.drhodt += f.m[j] / f.rho[j] * (f.v[i] - f.v[j]).dot(g.gradW_ij);
+    acc.drhodt += f.volume[j] * (f.v[i] - f.v[j]).dot(g.gradW_ij);
   }
   void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     acc.drhodt *= f.rho[i];

@@ -9,13 +9,11 @@ namespace sphfsi {
 /// walls have v = 0, which makes them no-slip.
 template <int D> struct LaminarViscosity {
   Real dynamic_viscosity;  // mu [Pa s]
-  Real eta2;               // (0.1 h)^2 [m^2]
 
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                 RateAccumulator<D>& acc) const {
     const Real mu_sum = 2.0 * dynamic_viscosity;
-    const Real factor = 4.0 * f.m[j] * mu_sum * g.r_ij.dot(g.gradW_ij) /
-                        (sq(f.rho[i] + f.rho[j]) * (sq(g.d_ij) + eta2));
+    const Real factor = 4.0 * f.m[j] * mu_sum * g.r_ij.dot(g.gradW_ij) * sq(g.inv_rho_sum) * g.inv_r2_eta2;
     acc.dvdt += factor * (f.v[i] - f.v[j]);
   }
 };

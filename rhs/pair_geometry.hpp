@@ -15,14 +15,20 @@ template <int D> struct ParticleFields {
   const Real* p;       // pressures [Pa]
   const Real* m;       // masses [kg]
   const Kind* kind;
+  // Per-particle factors computed once per evaluation, so pair terms divide less.
+  const Real* volume;       // m / rho [m^D]
+  const Real* p_over_rho2;  // P / rho^2 [m^2 s^-2 kg^-1 m^D]
 };
 
-/// Geometry of the pair (i, j): r_ij = r_i - r_j, d_ij = |r_ij|, W_ij, gradW_ij = grad_i W(r_ij).
+/// Geometry of the pair (i, j): r_ij = r_i - r_j, d_ij = |r_ij|, W_ij, gradW_ij = grad_i W(r_ij),
+/// and the reciprocals several terms share (the pair loop gets all three from one division).
 template <int D> struct PairGeom {
   Vec<D> r_ij;
   Real d_ij;
   Real W_ij;
   Vec<D> gradW_ij;
+  Real inv_r2_eta2;  // 1 / (|r_ij|^2 + eta^2), eta = 0.1 h (Eq. 19 and 22)
+  Real inv_rho_sum;  // 1 / (rho_i + rho_j) = 1 / (2 rho_bar_ij)
 };
 
 /// Rates gathered onto particle i over its neighbours.

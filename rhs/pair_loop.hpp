@@ -6,6 +6,7 @@
 // Rates are gathered onto i only (no writes to j, no atomics), so results do not depend on the
 // thread count. The terms of a pass are fixed at compile time: no branching on options inside.
 #include <memory>
+#include <optional>
 #include <tuple>
 
 #include "rhs/pair_geometry.hpp"
@@ -14,9 +15,13 @@
 namespace sphfsi {
 
 template <int D, class Kernel, class Store, class... Terms>
-void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, const Kernel& kernel,
-                  const ParticleFields<D>& f, const Store& store, const Terms&... terms) {
+void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, const Kernel& kernel_in,
+                  const ParticleFields<D>& f_in, const Store& store, const Terms&... terms) {
+  // Local copies: the compiler then knows nothing in the loop writes to them.
+  const Kernel kernel = kernel_in;
+  const ParticleFields<D> f = f_in;
   const Real support2 = sq(kernel.support());
+  const Real eta2 = sq(0.1 * kernel.h);
 #pragma omp parallel for schedule(static)
   for (Index i = begin; i < end; ++i) {
     RateAccumulator<D> acc;
@@ -28,8 +33,14 @@ void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, cons
       const Real d2 = g.r_ij.squaredNorm();
       if (d2 >= support2) continue;
       g.d_ij = std::sqrt(d2);
-      g.W_ij = kernel.value(g.d_ij);
-      g.gradW_ij = (kernel.derivative(g.d_ij) / g.d_ij) * g.r_ij;
+      Real dW_dr;
+      kernel.evaluate(g.d_ij, g.W_ij, dW_dr);
+      // One division for three reciprocals: divisions dominate the cost of a pair.
+      const Real a = d2 + eta2, b = f.rho[i] + f.rho[j];
+      const Real q = 1.0 / (g.d_ij * a * b);
+      g.inv_r2_eta2 = g.d_ij * b * q;
+      g.inv_rho_sum = g.d_ij * a * q;
+      g.gradW_ij = (dW_dr * a * b * q) * g.r_ij;
       (terms.interact(i, j, g, f, acc), ...);
     }
     auto finish = [&](const auto& term) {

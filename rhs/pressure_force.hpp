@@ -8,7 +8,7 @@ namespace sphfsi {
 template <int D> struct PressureForce {
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                 RateAccumulator<D>& acc) const {
-    acc.dvdt -= f.m[j] * (f.p[i] / sq(f.rho[i]) + f.p[j] / sq(f.rho[j])) * g.gradW_ij;
+    acc.dvdt -= f.m[j] * (f.p_over_rho2[i] + f.p_over_rho2[j]) * g.gradW_ij;
   }
 };
 

@@ -65,7 +65,10 @@ template <int D> class SphRhs final : public OdeSystem {
     position_ = P.position;
     velocity_.assign(std::size_t(n), Vec<D>::Zero());
     pressure_.assign(std::size_t(n), 0.0);
-    fields_ = {position_.data(), velocity_.data(), nullptr, pressure_.data(), P.mass.data(), P.kind.data()};
+    volume_.assign(std::size_t(n), 0.0);
+    p_over_rho2_.assign(std::size_t(n), 0.0);
+    fields_ = {position_.data(), velocity_.data(), nullptr,          pressure_.data(),
+               P.mass.data(),    P.kind.data(),     volume_.data(), p_over_rho2_.data()};
     limits_.cfl = scene.options.cfl;
     if (scene.options.kernel == KernelKind::wendland_c2)
       build_passes(WendlandC2<D>(scene.options.smoothing_length));
@@ -97,6 +100,13 @@ template <int D> class SphRhs final : public OdeSystem {
     }
     fields_.rho = y + layout_.density_offset();
     compute_pressure(fields_.rho);
+    const Real* rho = fields_.rho;
+    const Real* m = scene_.particles.mass.data();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < layout_.n_total; ++i) {
+      volume_[i] = m[i] / rho[i];
+      p_over_rho2_[i] = pressure_[i] / (rho[i] * rho[i]);
+    }
   }
   const std::vector<Vec<D>>& positions() const { return position_; }
   const std::vector<Vec<D>>& velocities() const { return velocity_; }
@@ -152,7 +162,7 @@ template <int D> class SphRhs final : public OdeSystem {
     passes_.push_back(make_pass<D>(
         0, M, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when(Term::continuity, Continuity<D>{}),
-        when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity, sq(0.1 * h)}),
+        when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
         when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, h}),
         when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
         when(Term::gravity, Gravity<D>{s.gravity})));
@@ -202,7 +212,7 @@ template <int D> class SphRhs final : public OdeSystem {
   FreeSurface free_surface_;
   StepLimits limits_;
   std::vector<Vec<D>> position_, velocity_;
-  std::vector<Real> pressure_;
+  std::vector<Real> pressure_, volume_, p_over_rho2_;
   ParticleFields<D> fields_;
   RateTarget<D> target_;
   std::vector<std::unique_ptr<PairPass<D>>> passes_;

@@ -14,7 +14,7 @@ template <int D> struct Xsph {
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                 RateAccumulator<D>& acc) const {
     if (f.kind[j] != phase) return;
-    acc.xsph_shift -= epsilon * f.m[j] / (0.5 * (f.rho[i] + f.rho[j])) * g.W_ij * (f.v[i] - f.v[j]);
+    acc.xsph_shift -= 2.0 * epsilon * f.m[j] * g.inv_rho_sum * g.W_ij * (f.v[i] - f.v[j]);
   }
 };
 

@@ -78,7 +78,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["dimension"] = D;
   record["threads"] = omp_get_max_threads();
   record["integrator"] = {{"name", integrator->name()}, {"order", integrator->order()},
-                          {"fixed_step_s", settings.fixed_step}, {"rtol", settings.rtol}, {"atol", settings.atol}};
+                          {"fixed_step_s", settings.fixed_step}, {"rtol", settings.rtol}, {"atol", settings.atol},
+                          {"notes", integrator->notes()}};
   nlohmann::json bodies = nlohmann::json::array();
   std::map<int, long> per_body;
   for (auto b : scene.particles.body) ++per_body[b];

@@ -23,7 +23,9 @@ class OdeSystem {
   /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate, where the system may apply
   /// a semi-implicit update to some fields (METHOD Eq. 28) ...
   virtual void increment(const Real* y0, Real dt, const Real* rate, Real* y_out) {
-    for (std::size_t k = 0; k < size(); ++k) y_out[k] = y0[k] + dt * rate[k];
+    const std::size_t n = size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) y_out[k] = y0[k] + dt * rate[k];
   }
   /// ... and replace fields that are recomputed from the others after each stage (density
   /// summation, METHOD Eq. 17).

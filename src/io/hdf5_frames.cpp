@@ -27,7 +27,10 @@ void write_dataset(hid_t group, const char* name, const std::vector<T>& data, st
                    std::size_t cols, hid_t type) {
   hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  const hid_t set = H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_obj_track_times(props, false);  // no time stamps: equal runs give equal files
+  const hid_t set = H5Dcreate2(group, name, type, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  H5Pclose(props);
   if (set < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
   const herr_t status = H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
   H5Dclose(set);
@@ -59,7 +62,10 @@ void FrameWriter::open(const std::string& directory) {
 
 void FrameWriter::write(const FrameData& f) {
   const std::string name = "frames/" + frame_name(times_.size());
-  const hid_t g = H5Gcreate2(hid_t(file_), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t props = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(props, false);
+  const hid_t g = H5Gcreate2(hid_t(file_), name.c_str(), H5P_DEFAULT, props, H5P_DEFAULT);
+  H5Pclose(props);
   if (g < 0) throw std::runtime_error("HDF5: cannot create group " + name);
   const hid_t scalar = H5Screate(H5S_SCALAR);
   const hid_t attr = H5Acreate2(g, "time", H5T_NATIVE_DOUBLE, scalar, H5P_DEFAULT, H5P_DEFAULT);

@@ -28,6 +28,20 @@ template <int D> struct CubicSpline {
     if (R < 2.0) return 0.25 * sigma * (2.0 - R) * (2.0 - R) * (2.0 - R);
     return 0.0;
   }
+  /// W and dW/dr together (one pass over the branches), for the pair loop.
+  void evaluate(Real r, Real& W, Real& dW_dr) const {
+    const Real R = r * inv_h;
+    if (R < 1.0) {
+      W = sigma * (1.0 - 1.5 * R * R + 0.75 * R * R * R);
+      dW_dr = sigma * inv_h * (-3.0 * R + 2.25 * R * R);
+    } else if (R < 2.0) {
+      const Real q = 2.0 - R;
+      W = 0.25 * sigma * q * q * q;
+      dW_dr = -0.75 * sigma * inv_h * q * q;
+    } else {
+      W = dW_dr = 0.0;
+    }
+  }
   /// dW/dr [1/m^(D+1)].
   Real derivative(Real r) const {
     const Real R = r * inv_h;

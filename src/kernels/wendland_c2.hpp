@@ -28,6 +28,17 @@ template <int D> struct WendlandC2 {
     const Real a = 1.0 - 0.5 * R;
     return sigma * a * a * a * a * (2.0 * R + 1.0);
   }
+  void evaluate(Real r, Real& W, Real& dW_dr) const {
+    const Real R = r * inv_h;
+    if (R >= 2.0) {
+      W = dW_dr = 0.0;
+      return;
+    }
+    const Real a = 1.0 - 0.5 * R;
+    const Real a3 = a * a * a;
+    W = sigma * a3 * a * (2.0 * R + 1.0);
+    dW_dr = -5.0 * sigma * inv_h * R * a3;
+  }
   Real derivative(Real r) const {
     const Real R = r * inv_h;
     if (R >= 2.0) return 0.0;

@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Plots of one sphfsi run against the reference data: `plot_run.py RUN_DIR`.
+
+Writes PNG files into RUN_DIR: the probe histories (every case), and per case
+dam-break: surge front against Martin & Moyce (1952) and Koshizuka & Oka (1996);
+gate-flow: free-surface profiles at t = 0, 0.05, 0.1, 0.2 s;
+hydrostatic-tank: bottom pressure against rho0 g H.
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from sphfsi_data import read_frames, read_probes, read_reference, read_run
+
+
+def plot_probes(run_dir, run, probes):
+    names = [n for n in probes if n != "t"]
+    fig, axes = plt.subplots(len(names), 1, figsize=(7, 2.2 * len(names)), sharex=True, squeeze=False)
+    for ax, name in zip(axes[:, 0], names):
+        ax.plot(probes["t"], probes[name])
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"{run['case']}: probes ({run['integrator']['name']})")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "probes.png"), dpi=120)
+    plt.close(fig)
+
+
+def plot_dam_break(run_dir, run, probes):
+    p = run["parameters"]
+    a, g = p["column_width"], p["gravity"]
+    T = probes["t"] * np.sqrt(2 * g / a)
+    Z = probes["surge_front_m"] / a
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    ax.plot(T, Z, "k-", label=f"sphfsi ({run['integrator']['name']}, dx = {p['dx']} m)")
+    for path, label, style in [
+        ("dam_break_2d/surge_front_martin_moyce1952_n2_2_a2.25in.csv", "Martin & Moyce 1952, a = 2.25 in", "o"),
+        ("dam_break_2d/surge_front_martin_moyce1952_n2_2_a1.125in.csv", "Martin & Moyce 1952, a = 1.125 in", "s"),
+        ("dam_break_2d/surge_front_koshizuka_oka1996_pysph.csv", "Koshizuka & Oka 1996", "^"),
+    ]:
+        _, ref = read_reference(path)
+        keep = ref[:, 0] <= T.max() * 1.05
+        ax.plot(ref[keep, 0], ref[keep, 1], style, mfc="none", label=label)
+    ax.set_xlabel(r"$T = t\sqrt{2g/a}$")
+    ax.set_ylabel(r"$Z = x_{front}/a$")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title("Dam break: surge front")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "surge_front.png"), dpi=120)
+    plt.close(fig)
+
+
+def free_surface_profile(x, y, dx):
+    """Highest particle in each bin of width 2 dx along x."""
+    bins = np.arange(x.min(), x.max() + 2 * dx, 2 * dx)
+    idx = np.digitize(x, bins)
+    xs, ys = [], []
+    for k in np.unique(idx):
+        sel = idx == k
+        xs.append(x[sel].mean())
+        ys.append(y[sel].max())
+    return np.array(xs), np.array(ys)
+
+
+def plot_gate_flow(run_dir, run, probes):
+    dx = run["parameters"]["dx"]
+    wanted = [0.0, 0.05, 0.1, 0.2]
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7))
+    done = set()
+    for t, f in read_frames(run_dir):
+        match = [w for w in wanted if abs(t - w) < 1e-9 and w not in done]
+        if not match:
+            continue
+        done.add(match[0])
+        fluid = f["kind"] == 0
+        x, y = f["position"][fluid, 0], f["position"][fluid, 1]
+        xs, ys = free_surface_profile(x, y, dx)
+        axes[0].plot(xs, ys, label=f"t = {t:.2f} s")
+        if t == 0.0:
+            walls = f["kind"] == 1
+            axes[1].scatter(f["position"][walls, 0], f["position"][walls, 1], s=1, c="0.5")
+        axes[1].scatter(x, y, s=1, label=f"t = {t:.2f} s")
+    axes[0].set_ylabel("free surface y [m]")
+    axes[0].set_title("Flow under a rigid gate: free-surface profiles (highest particle per 2dx bin)")
+    axes[1].set_xlabel("x [m]")
+    axes[1].set_ylabel("y [m]")
+    axes[1].set_aspect("equal")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(markerscale=5)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "free_surface_profiles.png"), dpi=120)
+    plt.close(fig)
+
+
+def plot_hydrostatic(run_dir, run, probes):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(probes["t"], probes["bottom_pressure_Pa"], label="bottom pressure (floor wall layer, middle half)")
+    ax.plot(probes["t"], probes["hydrostatic_pressure_Pa"], "k--", label=r"$\rho_0 g H$")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("p [Pa]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "bottom_pressure.png"), dpi=120)
+    plt.close(fig)
+
+
+CASE_PLOTS = {"dam-break": plot_dam_break, "gate-flow": plot_gate_flow, "hydrostatic-tank": plot_hydrostatic}
+
+
+def main(run_dir):
+    run = read_run(run_dir)
+    probes = read_probes(run_dir)
+    plot_probes(run_dir, run, probes)
+    if run["case"] in CASE_PLOTS:
+        CASE_PLOTS[run["case"]](run_dir, run, probes)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_run.py RUN_DIR")
+    main(sys.argv[1])

@@ -1,0 +1,41 @@
+"""Readers for sphfsi run folders and the project's reference data (numpy, h5py)."""
+import csv
+import json
+import os
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REFERENCE = os.environ.get("SPHFSI_REFERENCE_DIR", os.path.join(ROOT, "reference"))
+
+
+def read_run(run_dir):
+    with open(os.path.join(run_dir, "run.json")) as f:
+        return json.load(f)
+
+
+def read_probes(run_dir):
+    """probes.csv as a dict of numpy arrays, keyed by column name."""
+    with open(os.path.join(run_dir, "probes.csv")) as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], np.array(rows[1:], dtype=float).reshape(-1, len(rows[0]))
+    return {name: data[:, k] for k, name in enumerate(header)}
+
+
+def read_frames(run_dir):
+    """Yields (time, dict of datasets) for each frame of frames.h5."""
+    import h5py
+    with h5py.File(os.path.join(run_dir, "frames.h5"), "r") as f:
+        for name in sorted(f["frames"]):
+            g = f["frames"][name]
+            yield float(g.attrs["time"]), {k: g[k][()] for k in g}
+
+
+def read_reference(relative_path):
+    """A reference CSV: '#' comments, a header line, numbers. Returns (columns, array)."""
+    path = os.path.join(REFERENCE, relative_path)
+    with open(path) as f:
+        lines = [l.strip() for l in f if l.strip() and not l.startswith("#")]
+    columns = lines[0].split(",")
+    data = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
+    return columns, data

@@ -1,0 +1,139 @@
+// SPH operators on lattices and random clouds: linear fields, invariants, the EOS.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "rhs/pair_loop.hpp"
+#include "rhs/sph_rhs.hpp"
+#include "src/scene/geometry.hpp"
+
+using namespace sphfsi;
+
+namespace {
+
+/// Test term: the SPH gradient of a field f, sum_j (m_j / rho_j) (f_j - f_i) gradW_ij, stored in
+/// acc.dvdt. f is linear: f(x) = a . x.
+template <int D> struct LinearFieldGradient {
+  Vec<D> a;
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    acc.dvdt += f.m[j] / f.rho[j] * (a.dot(f.r[j]) - a.dot(f.r[i])) * g.gradW_ij;
+  }
+};
+template <int D> struct KeepAcceleration {
+  std::vector<Vec<D>>* out;
+  void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const { (*out)[i] = acc.dvdt; }
+};
+
+/// Returns the largest relative error of the gradient over the interior particles.
+template <int D> double linear_gradient_error(double h_factor) {
+  const double dx = 0.01, rho0 = 1000.0;
+  ParticleSet<D> P;
+  add_block<D>(P, Vec<D>::Zero(), Vec<D>::Constant(12 * dx), dx, rho0 * std::pow(dx, D),
+               [&](const Vec<D>&) { return rho0; }, Kind::fluid, 0);
+  const Index n = P.size();
+  const CubicSpline<D> kernel(h_factor * dx);
+  NeighborList<D> list(Vec<D>::Constant(-dx), Vec<D>::Constant(13 * dx), kernel.support(), 0.0);
+  list.update(P.position, n);
+  std::vector<Vec<D>> grad(std::size_t(n), Vec<D>::Zero()), v(std::size_t(n), Vec<D>::Zero());
+  std::vector<Real> p(std::size_t(n), 0.0);
+  const ParticleFields<D> f{P.position.data(), v.data(), P.density.data(), p.data(), P.mass.data(), P.kind.data()};
+  Vec<D> a;
+  for (int d = 0; d < D; ++d) a[d] = 1.0 + 0.5 * d;
+  gather_pairs<D>(0, n, list, kernel, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});
+  // Interior particles: full support inside the block.
+  int checked = 0;
+  double worst = 0.0;
+  for (Index i = 0; i < n; ++i) {
+    const Vec<D>& x = P.position[i];
+    if ((x.array() < 4.5 * dx).any() || (x.array() > 7.5 * dx).any()) continue;
+    for (int d = 0; d < D; ++d) worst = std::max(worst, std::abs(grad[i][d] / a[d] - 1.0));
+    ++checked;
+  }
+  REQUIRE(checked > 3);
+  return worst;
+}
+
+/// The uncorrected SPH gradient on a lattice is exact up to the lattice's discrete moment of the
+/// kernel gradient, sum_j V_j (x_j - x_i) (x) gradW_ij = I (1 + e), with e ~ 1 % at h = 1.3 dx
+/// that vanishes quickly as h/dx grows.
+template <int D> void linear_gradient_test() {
+  CHECK(linear_gradient_error<D>(1.3) < 0.015);
+  CHECK(linear_gradient_error<D>(2.0) < 1e-3);
+}
+
+/// A cloud of fluid particles with random velocities and densities, no walls, no gravity.
+template <int D> Scene<D> random_fluid_scene(unsigned seed, bool with_terms) {
+  Scene<D> s;
+  s.case_name = "test";
+  s.bodies = {"water"};
+  const double dx = 0.01;
+  s.spacing = dx;
+  s.fluid = {1000.0, 20.0, 1e-3};
+  s.options.smoothing_length = 1.3 * dx;
+  s.options.alpha = 0.5;
+  s.options.neighbor_skin = 0.1 * dx;
+  s.terms = {Term::continuity, Term::pressure_force};
+  if (with_terms) s.terms.insert({Term::laminar_viscosity, Term::artificial_viscosity, Term::xsph});
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  add_block<D>(s.particles, Vec<D>::Zero(), Vec<D>::Constant(8 * dx), dx, 1000.0 * std::pow(dx, D),
+               [&](const Vec<D>&) { return 1000.0 * (1.0 + 0.01 * u(gen)); }, Kind::fluid, 0);
+  for (auto& x : s.particles.position)
+    for (int d = 0; d < D; ++d) x[d] += 0.3 * dx * u(gen);
+  for (auto& v : s.particles.velocity)
+    for (int d = 0; d < D; ++d) v[d] = u(gen);
+  s.n_moving = s.particles.size();
+  s.domain_min = Vec<D>::Constant(-dx);
+  s.domain_max = Vec<D>::Constant(10 * dx);
+  return s;
+}
+
+template <int D> void momentum_test() {
+  for (bool with_terms : {false, true}) {
+    const Scene<D> s = random_fluid_scene<D>(3, with_terms);
+    SphRhs<D> rhs(s);
+    std::vector<Real> y(rhs.size()), ydot(rhs.size());
+    rhs.initial_state(y.data());
+    rhs.rhs(0.0, y.data(), ydot.data());
+    Vec<D> momentum_rate = Vec<D>::Zero(), scale = Vec<D>::Zero();
+    for (Index i = 0; i < s.n_moving; ++i) {
+      const Vec<D> a = rhs.layout().velocity(ydot.data(), i);
+      momentum_rate += s.particles.mass[i] * a;
+      scale += s.particles.mass[i] * a.cwiseAbs();
+    }
+    for (int d = 0; d < D; ++d) CHECK(std::abs(momentum_rate[d]) <= 1e-12 * scale[d]);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("SPH gradient of a linear field is exact in the interior (2D)", "[sph]") { linear_gradient_test<2>(); }
+TEST_CASE("SPH gradient of a linear field is exact in the interior (3D)", "[sph]") { linear_gradient_test<3>(); }
+
+TEST_CASE("pair forces conserve linear momentum (2D)", "[sph]") { momentum_test<2>(); }
+TEST_CASE("pair forces conserve linear momentum (3D)", "[sph]") { momentum_test<3>(); }
+
+TEST_CASE("a uniform translation leaves the density unchanged", "[sph]") {
+  Scene<2> s = random_fluid_scene<2>(5, true);
+  for (auto& v : s.particles.velocity) v = Vec<2>(0.3, -0.2);
+  SphRhs<2> rhs(s);
+  std::vector<Real> y(rhs.size()), ydot(rhs.size());
+  rhs.initial_state(y.data());
+  rhs.rhs(0.0, y.data(), ydot.data());
+  for (Index i = 0; i < s.n_moving; ++i) {
+    CHECK(rhs.layout().density(ydot.data(), i) == Approx(0.0).margin(1e-9));
+    // XSPH leaves a uniform velocity alone.
+    CHECK((rhs.layout().position(ydot.data(), i) - Vec<2>(0.3, -0.2)).norm() < 1e-14);
+  }
+}
+
+TEST_CASE("equation of state and free-surface rule (Eq. 20, METHOD 3)", "[sph]") {
+  const EquationOfState eos{1000.0, std::sqrt(2e6 / 1000.0)};
+  CHECK(eos.pressure(1000.0) == 0.0);
+  CHECK(eos.pressure(1001.0) == Approx(2000.0));
+  CHECK(eos.pressure(999.0) == Approx(-2000.0));
+  const FreeSurface fs{0.93 * 1000.0};
+  CHECK(fs.pressure(920.0, eos.pressure(920.0)) == 0.0);
+  CHECK(fs.pressure(950.0, eos.pressure(950.0)) == Approx(-1e5));
+  CHECK(DummyWalls::wall_pressure(-5.0) == 0.0);
+  CHECK(DummyWalls::wall_pressure(5.0) == 5.0);
+}

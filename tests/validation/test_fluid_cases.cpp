@@ -1,0 +1,73 @@
+// Physics at CI-sized resolution against reference values, each with its metric and tolerance.
+#include <catch2/catch.hpp>
+
+#include "tests/run_case.hpp"
+
+using namespace sphfsi;
+using sphfsi::testing::run_case;
+
+TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (2D)", "[validation][hydrostatic]") {
+  // From rest at uniform density (P = 0); bottom pressure: the floor's wall layer under the
+  // middle half, averaged over the last fifth of the run.
+  const auto r = run_case("hydrostatic-tank", {{"dx", "0.005"}, {"t_end", "1.0"}}, "hydrostatic-2d");
+  REQUIRE(r["status"] == "completed");
+  CHECK(std::abs(r["results"]["bottom_pressure_relative_error"].get<double>()) < 0.02);
+}
+
+TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (3D)", "[validation][hydrostatic]") {
+  const auto r = run_case("hydrostatic-tank",
+                          {{"dim", "3"}, {"dx", "0.008"}, {"tank_width", "0.064"}, {"water_depth", "0.064"},
+                           {"t_end", "0.6"}, {"frame_interval", "0.3"}},
+                          "hydrostatic-3d");
+  REQUIRE(r["status"] == "completed");
+  CHECK(std::abs(r["results"]["bottom_pressure_relative_error"].get<double>()) < 0.02);
+}
+
+TEST_CASE("dam-break surge front follows Martin & Moyce (pc and ERK)", "[validation][dam-break]") {
+  // RMSE of Z = x/a at the a = 2.25 in experimental points up to T = 3.9 (before the far wall).
+  // Tolerance 0.25: WCSPH leads the experiment slightly (the real gate opens in finite time) and
+  // the digitised points carry 1-2 % of full scale.
+  for (const std::string integrator : {"pc", "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3"}) {
+    INFO(integrator);
+    const auto r = run_case("dam-break",
+                            {{"dx", "0.005"}, {"t_end", "0.28"}, {"integrator", integrator}, {"frame_interval", "0.1"}},
+                            "dam-break-" + integrator.substr(0, 3));
+    REQUIRE(r["status"] == "completed");
+    CHECK(r["results"]["front_rmse_points"].get<int>() >= 4);
+    CHECK(r["results"]["front_rmse_Z_martin_moyce"].get<double>() < 0.25);
+  }
+}
+
+TEST_CASE("gate flow conserves water and discharges like a sluice gate", "[validation][gate-flow]") {
+  // Volume sum(m/rho) within 1 % (weak compressibility: density varies by about 1 %).
+  // Discharge coefficient q / (a sqrt(2 g h)) between 0.35 and 0.7 (sluice gates: 0.5-0.6; the
+  // dummy walls narrow the gap by about one spacing at this resolution).
+  // The discharge probe integrated over time matches the volume the reservoir lost within 5 %.
+  const auto r = run_case("gate-flow", {{"dx", "0.004"}, {"t_end", "0.15"}, {"frame_interval", "0.05"}}, "gate-flow");
+  REQUIRE(r["status"] == "completed");
+  const auto& res = r["results"];
+  CHECK(std::abs(res["volume_change_relative"].get<double>()) < 0.01);
+  CHECK(res["discharge_coefficient"].get<double>() > 0.35);
+  CHECK(res["discharge_coefficient"].get<double>() < 0.7);
+  CHECK(res["discharged_volume_m2"].get<double>() ==
+        Approx(res["reservoir_volume_loss_m2"].get<double>()).epsilon(0.05));
+}
+
+TEST_CASE("1 and 2 threads give identical output", "[regression]") {
+  const std::vector<std::pair<std::string, std::string>> sets = {{"dx", "0.01"}, {"t_end", "0.05"}, {"frame_interval", "0.05"}};
+  run_case("dam-break", sets, "threads-1", 1);
+  run_case("dam-break", sets, "threads-2", 2);
+  using sphfsi::testing::read_file;
+  using sphfsi::testing::run_folder;
+  CHECK(read_file(run_folder("threads-1") + "/probes.csv") == read_file(run_folder("threads-2") + "/probes.csv"));
+  CHECK(read_file(run_folder("threads-1") + "/frames.h5") == read_file(run_folder("threads-2") + "/frames.h5"));
+}
+
+TEST_CASE("a diverging run stops with status failed and keeps its frames", "[regression]") {
+  int code = 0;
+  const auto r = run_case("dam-break", {{"dx", "0.01"}, {"dt", "0.002"}, {"t_end", "0.5"}, {"frame_interval", "0.01"}},
+                          "diverge", 0, &code);
+  CHECK(code == 3);
+  CHECK(r["status"].get<std::string>().rfind("failed: ", 0) == 0);
+  CHECK(r["frames"].get<int>() >= 1);
+}
