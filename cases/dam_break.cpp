@@ -44,7 +44,7 @@ template <int D> Scene<D> build(const Parameters& p) {
   const Real margin = (wall_layers(p) + 1) * dx;
   s.domain_min = lo - Vec<D>::Constant(margin);
   s.domain_max = hi + Vec<D>::Constant(margin);
-  s.domain_max[up] = std::max(wall, 2.0 * H) + margin;
+  s.domain_max[up] = 2.0 * wall;  // room for the splash up the far wall
   // Surge front: the leading fluid particle, measured from the back wall (x = 0). Fluid starts
   // one spacing from the wall line and the wall layer's own half spacing stands in front of it,
   // so x_front = a at t = 0.

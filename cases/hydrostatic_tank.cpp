@@ -23,7 +23,7 @@ template <int D> Scene<D> build(const Parameters& p) {
   const Real dx = p.get_real("dx"), width = p.get_real("tank_width"), depth = p.get_real("water_depth");
   setup_fluid(s, p, depth);
   Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Constant(width);
-  hi[up_axis<D>] = 1.5 * depth;
+  hi[up_axis<D>] = depth + 3.0 * dx;  // walls reach just above the water: no cost where no water is
   const Real m = s.fluid.rest_density * std::pow(dx, D);
   Vec<D> water_lo = Vec<D>::Constant(dx), water_hi = Vec<D>::Constant(width - dx);
   water_hi[up_axis<D>] = depth;
@@ -40,16 +40,38 @@ template <int D> Scene<D> build(const Parameters& p) {
   s.domain_max = hi + Vec<D>::Constant(margin);
   s.domain_max[up_axis<D>] = 3.0 * depth;
 
-  // Bottom pressure: the floor's wall layer under the middle half of the tank.
-  std::vector<Index> floor;
-  for (Index i = s.n_moving; i < s.particles.size(); ++i) {
-    const Vec<D>& x = s.particles.position[i];
-    bool middle = std::abs(x[up_axis<D>]) < 1e-9 * dx;
+  // Bottom pressure, measured two ways over the middle half of the tank (each horizontal axis):
+  // - bottom_pressure_Pa: a least-squares line p(height) through the fluid particles there,
+  //   evaluated at the floor, half a spacing in front of the wall layer (the wall layer stands
+  //   for that half spacing); its slope is the pressure gradient, ideally -rho0 g;
+  // - wall_pressure_Pa: the mean pressure of the floor's wall-layer particles there (the
+  //   dummy-wall pressure, which carries the walls' own discretisation error).
+  auto in_middle = [width](const Vec<D>& x) {
     for (int d = 0; d < D; ++d)
-      if (d != up_axis<D>) middle = middle && x[d] > 0.25 * width && x[d] < 0.75 * width;
-    if (middle) floor.push_back(i);
+      if (d != up_axis<D> && (x[d] <= 0.25 * width || x[d] >= 0.75 * width)) return false;
+    return true;
+  };
+  std::vector<Index> floor;
+  for (Index i = 0; i < s.particles.size(); ++i) {
+    const Vec<D>& x = s.particles.position[i];
+    if (i >= s.n_moving && std::abs(x[up_axis<D>]) < 1e-9 * dx && in_middle(x)) floor.push_back(i);
   }
-  s.probes.push_back({"bottom_pressure_Pa", [floor](const ProbeContext<D>& c) {
+  auto fit = [in_middle](const ProbeContext<D>& c) {
+    double n = 0, sz = 0, sp = 0, szz = 0, szp = 0;
+    for (Index i = 0; i < c.scene.n_moving; ++i) {
+      if (!in_middle(c.position[i])) continue;
+      const double z = c.position[i][up_axis<D>], p = c.pressure[i];
+      n += 1, sz += z, sp += p, szz += z * z, szp += z * p;
+    }
+    const double slope = (n * szp - sz * sp) / (n * szz - sz * sz);
+    return std::pair<double, double>{slope, (sp - slope * sz) / n};
+  };
+  s.probes.push_back({"bottom_pressure_Pa", [fit, dx](const ProbeContext<D>& c) {
+                        const auto [slope, intercept] = fit(c);
+                        return intercept + slope * 0.5 * dx;
+                      }});
+  s.probes.push_back({"pressure_gradient_Pa_per_m", [fit](const ProbeContext<D>& c) { return fit(c).first; }});
+  s.probes.push_back({"wall_pressure_Pa", [floor](const ProbeContext<D>& c) {
                         Real sum = 0.0;
                         for (Index i : floor) sum += c.pressure[i];
                         return floor.empty() ? 0.0 : sum / Real(floor.size());
@@ -64,17 +86,25 @@ template <int D> Scene<D> build(const Parameters& p) {
   return s;
 }
 
-nlohmann::json results(const ProbeTable& probes, const Parameters&) {
-  const auto p = probes.column("bottom_pressure_Pa");
-  const auto ref = probes.column("hydrostatic_pressure_Pa");
-  // Mean over the last fifth of the run: the remaining acoustic oscillation averages out.
-  const std::size_t n = p.size(), from = n - std::max<std::size_t>(1, n / 5);
-  Real mean = 0.0;
-  for (std::size_t k = from; k < n; ++k) mean += p[k];
-  mean /= Real(n - from);
-  return {{"bottom_pressure_Pa", mean},
-          {"hydrostatic_pressure_Pa", ref.back()},
-          {"bottom_pressure_relative_error", (mean - ref.back()) / ref.back()}};
+/// Means over the last fifth of the run (the remaining acoustic oscillation averages out).
+nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
+  auto late_mean = [&](const std::string& name) {
+    const auto v = probes.column(name);
+    const std::size_t n = v.size(), from = n - std::max<std::size_t>(1, n / 5);
+    double sum = 0.0;
+    for (std::size_t k = from; k < n; ++k) sum += v[k];
+    return sum / double(n - from);
+  };
+  const double ref = probes.column("hydrostatic_pressure_Pa").back();
+  const double bottom = late_mean("bottom_pressure_Pa"), wall = late_mean("wall_pressure_Pa");
+  const double gradient = late_mean("pressure_gradient_Pa_per_m");
+  const double rho_g = p.get_real("rho0") * p.get_real("gravity");
+  return {{"bottom_pressure_Pa", bottom},
+          {"hydrostatic_pressure_Pa", ref},
+          {"bottom_pressure_relative_error", (bottom - ref) / ref},
+          {"pressure_gradient_relative_error", (-gradient - rho_g) / rho_g},
+          {"wall_pressure_Pa", wall},
+          {"wall_pressure_relative_error", (wall - ref) / ref}};
 }
 
 }  // namespace

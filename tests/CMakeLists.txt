@@ -10,3 +10,8 @@ add_executable(sphfsi_tests
 )
 target_link_libraries(sphfsi_tests PRIVATE sphfsi_lib Catch2::Catch2)
 catch_discover_tests(sphfsi_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# Command line and output files, checked from outside by Debian's Python (h5py, numpy).
+find_program(SPHFSI_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME cli COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:sphfsi>)
+set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -128,6 +128,7 @@ template <int D> int run_scene(const RunSetup& setup) {
         }
       f.pressure = rhs.pressures();
       f.density.assign(rho, rho + f.count);
+      f.mass = scene.particles.mass;
       for (std::size_t i = 0; i < f.count; ++i) {
         f.body.push_back(scene.particles.body[i]);
         f.kind.push_back(int(scene.particles.kind[i]));

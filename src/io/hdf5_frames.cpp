@@ -76,6 +76,7 @@ void FrameWriter::write(const FrameData& f) {
   write_dataset(g, "velocity", f.velocity, f.count, 3, H5T_NATIVE_DOUBLE);
   write_dataset(g, "pressure", f.pressure, f.count, 1, H5T_NATIVE_DOUBLE);
   write_dataset(g, "density", f.density, f.count, 1, H5T_NATIVE_DOUBLE);
+  write_dataset(g, "mass", f.mass, f.count, 1, H5T_NATIVE_DOUBLE);
   write_dataset(g, "body", f.body, f.count, 1, H5T_NATIVE_INT32);
   write_dataset(g, "kind", f.kind, f.count, 1, H5T_NATIVE_INT32);
   H5Gclose(g);
@@ -111,7 +112,7 @@ void FrameWriter::write_xdmf() const {
       item("position", "Float", 8, true);
       x << "    </Geometry>\n";
       const char* attrs[][3] = {{"velocity", "Vector", "Float"}, {"pressure", "Scalar", "Float"},
-                                {"density", "Scalar", "Float"},  {"body", "Scalar", "Int"},
+                                {"density", "Scalar", "Float"},  {"mass", "Scalar", "Float"}, {"body", "Scalar", "Int"},
                                 {"kind", "Scalar", "Int"}};
       for (const auto& a : attrs) {
         x << "    <Attribute Name=\"" << a[0] << "\" AttributeType=\"" << a[1] << "\" Center=\"Node\">\n";

@@ -6,21 +6,34 @@
 using namespace sphfsi;
 using sphfsi::testing::run_case;
 
+// From rest at uniform density (P = 0). Bottom pressure: a least-squares line p(height) through
+// the fluid in the middle half of the tank, at the floor; averaged over the last fifth of the
+// run. The line's slope must be -rho0 g within 2 % too. (The wall layer's own pressure is
+// reported in the results; it carries the dummy walls' discretisation error.)
 TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (2D)", "[validation][hydrostatic]") {
-  // From rest at uniform density (P = 0); bottom pressure: the floor's wall layer under the
-  // middle half, averaged over the last fifth of the run.
   const auto r = run_case("hydrostatic-tank", {{"dx", "0.005"}, {"t_end", "1.0"}}, "hydrostatic-2d");
   REQUIRE(r["status"] == "completed");
   CHECK(std::abs(r["results"]["bottom_pressure_relative_error"].get<double>()) < 0.02);
+  CHECK(std::abs(r["results"]["pressure_gradient_relative_error"].get<double>()) < 0.02);
 }
 
 TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (3D)", "[validation][hydrostatic]") {
   const auto r = run_case("hydrostatic-tank",
-                          {{"dim", "3"}, {"dx", "0.008"}, {"tank_width", "0.064"}, {"water_depth", "0.064"},
-                           {"t_end", "0.6"}, {"frame_interval", "0.3"}},
+                          {{"dim", "3"}, {"dx", "0.005"}, {"tank_width", "0.06"}, {"water_depth", "0.06"},
+                           {"t_end", "0.4"}, {"frame_interval", "0.4"}},
                           "hydrostatic-3d");
   REQUIRE(r["status"] == "completed");
   CHECK(std::abs(r["results"]["bottom_pressure_relative_error"].get<double>()) < 0.02);
+  CHECK(std::abs(r["results"]["pressure_gradient_relative_error"].get<double>()) < 0.02);
+}
+
+TEST_CASE("the water's volume stays within its weak compressibility", "[validation][hydrostatic]") {
+  // sum(m/rho) within 1 % of its start: Mach ~ 0.1 allows density changes of about 1 %.
+  // (Mass is fixed per particle; frames carry it and the output test checks its sum.)
+  run_case("hydrostatic-tank", {{"dx", "0.01"}, {"t_end", "0.3"}}, "hydrostatic-volume");
+  const auto v = sphfsi::testing::probe_column("hydrostatic-volume", "fluid_volume_m2");
+  REQUIRE(v.size() > 10);
+  for (double x : v) CHECK(std::abs(x / v.front() - 1.0) < 0.01);
 }
 
 TEST_CASE("dam-break surge front follows Martin & Moyce (pc and ERK)", "[validation][dam-break]") {

@@ -1,0 +1,219 @@
+#!/usr/bin/env python3
+"""Command-line behaviour of sphfsi: bad input, divergence, and the output files read back by an
+independent reader (h5py, ElementTree, csv, json). Usage: test_cli.py PATH_TO_SPHFSI"""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+import xml.etree.ElementTree as ET
+
+SPHFSI = None
+TINY = ["--set", "dx=0.02", "--set", "t_end=0.02", "--set", "frame_interval=0.01", "--no-plot", "--quiet"]
+
+
+def run(*args, cwd=None):
+    return subprocess.run([SPHFSI, *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+class BadInput(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="sphfsi-cli-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def assert_input_error(self, result, *words):
+        self.assertEqual(result.returncode, 2, result.stderr)
+        lines = result.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, result.stderr)
+        for w in words:
+            self.assertIn(w, lines[0])
+
+    def out(self, name="run"):
+        return ["--out", os.path.join(self.tmp, name)]
+
+    def test_unknown_case(self):
+        self.assert_input_error(run("run", "no-such-case", *self.out()), "unknown case", "no-such-case", "dam-break")
+
+    def test_unknown_key(self):
+        self.assert_input_error(run("run", "dam-break", "--set", "dxx=1", *self.out()), "unknown parameter", "dxx")
+
+    def test_wrong_type(self):
+        self.assert_input_error(run("run", "dam-break", "--set", "dx=abc", *self.out()), "dx", "not a number")
+
+    def test_set_without_value(self):
+        self.assert_input_error(run("run", "dam-break", "--set", "dx", *self.out()), "key=value")
+
+    def test_non_positive_values(self):
+        for key, value in [("dx", "-0.01"), ("dx", "0"), ("dt", "0"), ("dt", "-1e-5"), ("t_end", "0"),
+                           ("frame_interval", "-1")]:
+            with self.subTest(key=key, value=value):
+                self.assert_input_error(run("run", "dam-break", "--set", f"{key}={value}", *self.out()),
+                                        key, "greater than zero")
+
+    def test_unknown_butcher_table(self):
+        self.assert_input_error(run("run", "dam-break", "--integrator", "erk:ARKODE_NOPE", *self.out()),
+                                "unknown Butcher table", "ARKODE_NOPE")
+
+    def test_unknown_integrator(self):
+        self.assert_input_error(run("run", "dam-break", "--integrator", "rk4", *self.out()), "unknown integrator")
+
+    def test_summation_needs_pc(self):
+        self.assert_input_error(run("run", "dam-break", "--set", "density=summation", "--integrator",
+                                    "erk:ARKODE_HEUN_EULER_2_1_2", *self.out()), "summation")
+
+    def test_particles_outside_the_domain(self):
+        self.assert_input_error(run("run", "dam-break", "--set", "column_height=0.7", *self.out()),
+                                "outside the domain")
+
+    def test_gate_flow_is_2d_only(self):
+        self.assert_input_error(run("run", "gate-flow", "--set", "dim=3", *self.out()), "2D only")
+
+    def test_output_folder_holding_a_run(self):
+        first = run("run", "hydrostatic-tank", *TINY, *self.out())
+        self.assertEqual(first.returncode, 0, first.stderr)
+        self.assert_input_error(run("run", "hydrostatic-tank", *TINY, *self.out()), "holds another run", "--overwrite")
+        again = run("run", "hydrostatic-tank", *TINY, "--overwrite", *self.out())
+        self.assertEqual(again.returncode, 0, again.stderr)
+
+    def test_case_files(self):
+        good = os.path.join(self.tmp, "good.toml")
+        with open(good, "w") as f:
+            f.write('case = "hydrostatic-tank"\ndx = 0.02\nt_end = 0.02\nintegrator = "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3"\n')
+        result = run("run", good, "--no-plot", "--quiet", *self.out("good"))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(self.tmp, "good", "run.json")) as f:
+            record = json.load(f)
+        self.assertEqual(record["parameters"]["dx"], 0.02)
+        self.assertEqual(record["integrator"]["name"], "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3")
+        cases = {"syntax.toml": ('case = "dam-break"\ndx = = 1\n', ["syntax.toml:2"]),
+                 "nocase.toml": ("dx = 0.01\n", ["missing", "case"]),
+                 "badkey.toml": ('case = "dam-break"\nfoo = 1\n', ["badkey.toml", "unknown parameter", "foo"]),
+                 "badtype.toml": ('case = "dam-break"\ndx = [1, 2]\n', ["dx", "only numbers"])}
+        for name, (text, words) in cases.items():
+            with self.subTest(file=name):
+                path = os.path.join(self.tmp, name)
+                with open(path, "w") as f:
+                    f.write(text)
+                self.assert_input_error(run("run", path, *self.out(name)), *words)
+        self.assert_input_error(run("run", os.path.join(self.tmp, "missing.toml"), *self.out("m")), "cannot read")
+
+
+class Divergence(unittest.TestCase):
+    def test_diverging_run_keeps_its_frames(self):
+        tmp = tempfile.mkdtemp(prefix="sphfsi-cli-")
+        try:
+            out = os.path.join(tmp, "diverge")
+            result = run("run", "dam-break", "--set", "dx=0.01", "--set", "dt=0.002", "--set", "t_end=0.5",
+                         "--set", "frame_interval=0.004", "--no-plot", "--quiet", "--out", out)
+            self.assertEqual(result.returncode, 3, result.stderr)
+            self.assertIn("step", result.stderr)
+            self.assertIn("t = ", result.stderr)
+            with open(os.path.join(out, "run.json")) as f:
+                record = json.load(f)
+            self.assertTrue(record["status"].startswith("failed: "))
+            import h5py
+            with h5py.File(os.path.join(out, "frames.h5"), "r") as f:
+                self.assertGreaterEqual(len(f["frames"]), 1)
+                self.assertEqual(len(f["frames"]), record["frames"])
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class Output(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="sphfsi-cli-")
+        cls.out = os.path.join(cls.tmp, "db")
+        result = run("run", "dam-break", "--set", "dx=0.01", "--set", "t_end=0.05", "--set", "frame_interval=0.02",
+                     "--set", "probe_interval=0.01", "--no-plot", "--quiet", "--out", cls.out)
+        assert result.returncode == 0, result.stderr
+        with open(os.path.join(cls.out, "run.json")) as f:
+            cls.record = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_run_record(self):
+        r = self.record
+        self.assertEqual(r["status"], "completed")
+        self.assertEqual(r["case"], "dam-break")
+        for key in ["parameters", "version", "integrator", "threads", "bodies", "steps", "simulated_time_s",
+                    "wall_time_s", "particle_steps_per_second", "results"]:
+            self.assertIn(key, r)
+        for key in ["steps", "attempts", "rejected_error", "stability_limited_steps", "rhs_evaluations",
+                    "rhs_seconds", "integrator_seconds"]:
+            self.assertIn(key, r["integrator"]["statistics"])
+        self.assertAlmostEqual(r["simulated_time_s"], 0.05)
+        self.assertEqual(sum(b["particles"] for b in r["bodies"]), r["particles"]["total"])
+
+    def test_frames(self):
+        import h5py
+        import numpy as np
+        with h5py.File(os.path.join(self.out, "frames.h5"), "r") as f:
+            names = sorted(f["frames"])
+            self.assertEqual(names, ["000000", "000001", "000002", "000003"])  # t = 0, 0.02, 0.04, 0.05
+            times = [float(f["frames"][n].attrs["time"]) for n in names]
+            np.testing.assert_allclose(times, [0.0, 0.02, 0.04, 0.05], atol=1e-12)
+            n = self.record["particles"]["total"]
+            masses = []
+            for name in names:
+                g = f["frames"][name]
+                self.assertEqual(g["position"].shape, (n, 3))
+                self.assertEqual(g["velocity"].shape, (n, 3))
+                for d in ["pressure", "density", "mass", "body", "kind"]:
+                    self.assertEqual(g[d].shape, (n,))
+                self.assertTrue(np.all(g["position"][:, 2] == 0.0))  # 2D: z = 0
+                kind, body = g["kind"][()], g["body"][()]
+                self.assertTrue(set(np.unique(kind)) <= {0, 1, 2})
+                self.assertTrue(np.all(body < len(self.record["bodies"])))
+                masses.append(g["mass"][kind == 0].sum())
+                self.assertTrue(np.all(np.isfinite(g["position"][()])))
+            np.testing.assert_allclose(masses, masses[0], rtol=1e-14)  # total fluid mass constant
+
+    def test_xdmf_index(self):
+        tree = ET.parse(os.path.join(self.out, "frames.xdmf"))
+        grids = tree.findall(".//Grid[@GridType='Uniform']")
+        self.assertEqual(len(grids), 4)
+        import h5py
+        with h5py.File(os.path.join(self.out, "frames.h5"), "r") as f:
+            for item in tree.iter("DataItem"):
+                path = item.text.split(":", 1)[1]
+                self.assertIn(path, f)
+                self.assertEqual(" ".join(str(s) for s in f[path].shape), item.get("Dimensions"))
+
+    def test_probes(self):
+        with open(os.path.join(self.out, "probes.csv")) as f:
+            rows = list(csv.reader(f))
+        self.assertEqual(rows[0][0], "t")
+        self.assertIn("surge_front_m", rows[0])
+        times = [float(r[0]) for r in rows[1:]]
+        self.assertEqual(len(times), 6)
+        for a, b in zip(times, [0, 0.01, 0.02, 0.03, 0.04, 0.05]):
+            self.assertAlmostEqual(a, b, places=12)
+
+
+class Commands(unittest.TestCase):
+    def test_version_and_cases(self):
+        v = run("--version")
+        self.assertEqual(v.returncode, 0)
+        self.assertIn("sphfsi", v.stdout)
+        c = run("cases")
+        self.assertEqual(c.returncode, 0)
+        for name in ["hydrostatic-tank", "dam-break", "gate-flow"]:
+            self.assertIn(name, c.stdout)
+        p = run("cases", "--parameters")
+        self.assertIn("frame_interval", p.stdout)
+
+    def test_no_command(self):
+        self.assertEqual(run().returncode, 2)
+
+
+if __name__ == "__main__":
+    SPHFSI = os.path.abspath(sys.argv.pop(1))
+    unittest.main(verbosity=1)
