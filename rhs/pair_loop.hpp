@@ -22,7 +22,9 @@ void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, cons
   const ParticleFields<D> f = f_in;
   const Real support2 = sq(kernel.support());
   const Real eta2 = sq(0.1 * kernel.h);
-#pragma omp parallel for schedule(static)
+  // Dynamic chunks: particles differ in neighbour count (walls far from water have none);
+  // each i is computed alone, so the schedule does not change the results.
+#pragma omp parallel for schedule(dynamic, 128)
   for (Index i = begin; i < end; ++i) {
     RateAccumulator<D> acc;
     const Vec<D> r_i = f.r[i];
