@@ -44,6 +44,9 @@ add_library(sphfsi_lib STATIC
   cases/hydrostatic_tank.cpp
   cases/dam_break.cpp
   cases/gate_flow.cpp
+  cases/solid_common.cpp
+  cases/plate.cpp
+  cases/oscillating_plate.cpp
   src/app/runner.cpp
   src/app/runner_2d.cpp
   src/app/runner_3d.cpp

@@ -20,7 +20,7 @@ void declare_common_parameters(Parameters& p) {
   p.real("beta", 2e6, "Pa", "fluid compressibility modulus, c0^2 = beta / rho0 (Eq. 20)", C::positive);
   p.real_or_auto("c0", std::nullopt, "m/s", "fluid sound speed; overrides beta when set");
   p.real("mu", 1e-3, "Pa s", "fluid dynamic viscosity (Eq. 19); 0 switches laminar viscosity off", C::non_negative);
-  p.real("gravity", standard_gravity, "m/s^2", "gravitational acceleration (downwards)", C::non_negative);
+  p.real("gravity", standard_gravity, "m/s^2", "gravitational acceleration (downwards; negative: a body force upwards)");
   p.text("kernel", "cubic", "smoothing kernel", {"cubic", "wendland"});
   p.real("h_factor", 1.3, "", "smoothing length h = h_factor dx", C::positive);
   p.text("density", "continuity", "density by continuity (Eq. 18) or summation (Eq. 17, pc only)", {"continuity", "summation"});
@@ -30,14 +30,9 @@ void declare_common_parameters(Parameters& p) {
   p.text("initial_pressure", "hydrostatic", "initial fluid pressure", {"hydrostatic", "zero"});
 }
 
-template <int D> void setup_fluid(Scene<D>& s, const Parameters& p, Real depth) {
+template <int D> void setup_sph(Scene<D>& s, const Parameters& p) {
   const Real dx = p.get_real("dx");
-  const Real rho0 = p.get_real("rho0");
   s.spacing = dx;
-  s.fluid.rest_density = rho0;
-  const auto c0 = p.get_real_or_auto("c0");
-  s.fluid.sound_speed = c0 ? *c0 : std::sqrt(p.get_real("beta") / rho0);
-  s.fluid.dynamic_viscosity = p.get_real("mu");
   s.options.kernel = p.get_text("kernel") == "wendland" ? KernelKind::wendland_c2 : KernelKind::cubic_spline;
   s.options.smoothing_length = p.get_real("h_factor") * dx;
   s.options.alpha = p.get_real("alpha");
@@ -47,14 +42,22 @@ template <int D> void setup_fluid(Scene<D>& s, const Parameters& p, Real depth) 
   s.options.cfl = p.get_real("cfl");
   s.gravity = Vec<D>::Zero();
   s.gravity[up_axis<D>] = -p.get_real("gravity");
-  s.velocity_scale = std::sqrt(std::max(p.get_real("gravity"), 1e-3) * depth);
-
-  s.terms = {Term::pressure_force, Term::free_surface, Term::dummy_walls};
   s.terms.insert(p.get_text("density") == "summation" ? Term::density_summation : Term::continuity);
-  if (s.fluid.dynamic_viscosity > 0.0) s.terms.insert(Term::laminar_viscosity);
   if (s.options.alpha > 0.0) s.terms.insert(Term::artificial_viscosity);
   if (s.options.xsph_epsilon > 0.0) s.terms.insert(Term::xsph);
-  if (p.get_real("gravity") > 0.0) s.terms.insert(Term::gravity);
+  if (p.get_real("gravity") != 0.0) s.terms.insert(Term::gravity);
+}
+
+template <int D> void setup_fluid(Scene<D>& s, const Parameters& p, Real depth) {
+  setup_sph(s, p);
+  const Real rho0 = p.get_real("rho0");
+  s.fluid.rest_density = rho0;
+  const auto c0 = p.get_real_or_auto("c0");
+  s.fluid.sound_speed = c0 ? *c0 : std::sqrt(p.get_real("beta") / rho0);
+  s.fluid.dynamic_viscosity = p.get_real("mu");
+  s.velocity_scale = std::sqrt(std::max(p.get_real("gravity"), 1e-3) * depth);
+  s.terms.insert({Term::pressure_force, Term::free_surface, Term::dummy_walls});
+  if (s.fluid.dynamic_viscosity > 0.0) s.terms.insert(Term::laminar_viscosity);
 }
 
 template <int D>
@@ -80,6 +83,7 @@ template <int D> Real fluid_volume(const ProbeContext<D>& c) {
 }
 
 #define SPHFSI_INSTANTIATE(D)                                                                   \
+  template void setup_sph<D>(Scene<D>&, const Parameters&);                                    \
   template void setup_fluid<D>(Scene<D>&, const Parameters&, Real);                            \
   template Real initial_density<D>(const Scene<D>&, const Parameters&, const Vec<D>&, Real);   \
   template Real max_fluid_coordinate<D>(const ProbeContext<D>&, int);                          \

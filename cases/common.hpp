@@ -13,7 +13,11 @@ constexpr Real standard_gravity = 9.81;
 /// Declares the parameters every case accepts (dx, dt, t_end, frame_interval, ...).
 void declare_common_parameters(Parameters& p);
 
-/// Fluid material, SPH options and the fluid terms from the parameters.
+/// Spacing, kernel, smoothing length, artificial viscosity, XSPH, step limit, body force, and
+/// the terms common to every body (continuity or summation, artificial viscosity, XSPH, gravity).
+template <int D> void setup_sph(Scene<D>& s, const Parameters& p);
+
+/// setup_sph plus the fluid material and the fluid terms.
 template <int D> void setup_fluid(Scene<D>& s, const Parameters& p, Real depth);
 
 /// Number of dummy-wall layers covering the kernel support: 3 for h = 1.3 dx.

@@ -40,6 +40,7 @@ template <int D> Scene<D> build(const Parameters& p) {
   const Real m = s.fluid.rest_density * std::pow(dx, D);
   s.n_moving = add_block<D>(s.particles, water_lo, water_hi, dx, m,
                             [&](const Vec<D>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
+  s.solid_begin = s.clamp_begin = s.n_moving;  // no solid
   add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(p), m, s.fluid.rest_density, 1);
   const Real margin = (wall_layers(p) + 1) * dx;
   s.domain_min = lo - Vec<D>::Constant(margin);

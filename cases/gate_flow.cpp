@@ -39,6 +39,7 @@ Scene<2> build(const Parameters& p) {
   const Real surface = std::floor(depth / dx + 1e-6) * dx + 0.5 * dx;
   s.n_moving = add_block<2>(s.particles, {dx, dx}, {x_gate - dx, depth}, dx, m,
                             [&](const Vec<2>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
+  s.solid_begin = s.clamp_begin = s.n_moving;  // no solid
   add_box_walls<2>(s.particles, {0.0, 0.0}, {floor_length, std::max(wall, top)}, dx, wall_layers(p), m,
                    s.fluid.rest_density, 1);
   // The rigid gate: dummy particles, each evolving its own density (it is thin, every particle

@@ -7,9 +7,11 @@ namespace sphfsi {
 CaseInfo hydrostatic_tank_case();
 CaseInfo dam_break_case();
 CaseInfo gate_flow_case();
+CaseInfo oscillating_plate_case();
 
 const std::vector<CaseInfo>& all_cases() {
-  static const std::vector<CaseInfo> cases = {hydrostatic_tank_case(), dam_break_case(), gate_flow_case()};
+  static const std::vector<CaseInfo> cases = {hydrostatic_tank_case(), dam_break_case(), gate_flow_case(),
+                                               oscillating_plate_case()};
   return cases;
 }
 

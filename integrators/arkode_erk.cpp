@@ -6,6 +6,7 @@
 #include <sundials/sundials_context.h>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <sstream>
 
@@ -151,8 +152,9 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
     m.check(ERKStepSVtolerances(m.mem, settings_.rtol, m.atol), "SVtolerances");
     m.check(ERKStepSetStabilityFn(m.mem, &Impl::stability, &m), "SetStabilityFn");
     // The stability function already applies the scene's CFL number: ARKode's own safety
-    // fraction (0.5 by default) would make `cfl` mean half as much here as for pc.
-    m.check(ERKStepSetCFLFraction(m.mem, 1.0), "SetCFLFraction");
+    // fraction (0.5 by default) would make `cfl` mean half as much here as for pc. ARKode
+    // accepts fractions below 1 only, so the largest double below 1.
+    m.check(ERKStepSetCFLFraction(m.mem, std::nextafter(1.0, 0.0)), "SetCFLFraction");
     // A first step inside the stability limit (ARKode's own estimate knows nothing of it).
     std::vector<Real> ydot(system.size());
     system.rhs(t0, y, ydot.data());

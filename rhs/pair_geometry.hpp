@@ -17,7 +17,11 @@ template <int D> struct ParticleFields {
   const Kind* kind;
   // Per-particle factors computed once per evaluation, so pair terms divide less.
   const Real* volume;       // m / rho [m^D]
-  const Real* p_over_rho2;  // P / rho^2 [m^2 s^-2 kg^-1 m^D]
+  const Real* p_over_rho2;  // P / rho^2
+  // Solids (zero elsewhere):
+  const Mat<D>* deviatoric;         // S [Pa]
+  const Mat<D>* stress_over_rho2;   // sigma / rho^2 = (S - P I) / rho^2
+  const Mat<D>* artificial_stress;  // R (Eq. 29-36), already divided by rho^2
 };
 
 /// Geometry of the pair (i, j): r_ij = r_i - r_j, d_ij = |r_ij|, W_ij, gradW_ij = grad_i W(r_ij),
@@ -36,6 +40,11 @@ template <int D> struct RateAccumulator {
   Vec<D> dvdt = Vec<D>::Zero();       // [m/s^2]
   Real drhodt = 0.0;                  // [kg/m^3/s]
   Vec<D> xsph_shift = Vec<D>::Zero(); // XSPH velocity correction, v_hat - v [m/s]
+  // Solids:
+  Mat<D> velocity_gradient = Mat<D>::Zero();  // dv_a/dx_b [1/s]
+  Mat<D> spin = Mat<D>::Zero();               // W [1/s]
+  Mat<D> strain_term = Mat<D>::Zero();        // 2 G (D - tr(D)/3 I) [Pa/s]
+  Mat<D> dSdt = Mat<D>::Zero();               // [Pa/s]
 };
 
 }  // namespace sphfsi

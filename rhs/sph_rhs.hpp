@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "rhs/artificial_stress.hpp"
 #include "rhs/artificial_viscosity.hpp"
 #include "rhs/continuity.hpp"
 #include "rhs/density_summation.hpp"
@@ -16,8 +17,12 @@
 #include "rhs/gravity.hpp"
 #include "rhs/laminar_viscosity.hpp"
 #include "rhs/pair_loop.hpp"
+#include "rhs/jaumann_stress_rate.hpp"
 #include "rhs/pressure_force.hpp"
+#include "rhs/semi_implicit_stress.hpp"
+#include "rhs/solid_stress_force.hpp"
 #include "rhs/step_limits.hpp"
+#include "rhs/velocity_gradient.hpp"
 #include "rhs/xsph.hpp"
 #include "src/core/ode_system.hpp"
 #include "src/core/state_layout.hpp"
@@ -32,6 +37,10 @@ template <int D> struct RateTarget {
   Real* drdt = nullptr;    // D * n_moving
   Real* dvdt = nullptr;    // D * n_moving
   Real* drhodt = nullptr;  // n_total
+  Real* dSdt = nullptr;    // packed stresses of the solid particles
+  StateLayout<D> layout;
+  Mat<D>* strain_term = nullptr;  // per solid particle, kept for Eq. 28
+  Mat<D>* spin = nullptr;
 };
 
 /// Stores rates of a moving particle: dr/dt = XSPH velocity, dv/dt, drho/dt.
@@ -41,6 +50,18 @@ template <int D> struct StoreMovingRates {
     StateLayout<D>::vec(target->drdt, i) = f.v[i] + acc.xsph_shift;
     StateLayout<D>::vec(target->dvdt, i) = acc.dvdt;
     target->drhodt[i] = acc.drhodt;
+  }
+};
+/// Stores the rates of a solid particle: those of a moving particle plus dS/dt.
+template <int D> struct StoreSolidRates {
+  const RateTarget<D>* target;
+  void operator()(Index i, const ParticleFields<D>& f, const RateAccumulator<D>& acc) const {
+    StoreMovingRates<D>{target}(i, f, acc);
+    const auto& L = target->layout;
+    pack_symmetric<D>(acc.dSdt, L.stress(target->dSdt - L.stress_offset(), i));
+    const Index k = i - L.solid_begin;
+    target->strain_term[k] = acc.strain_term;
+    target->spin[k] = acc.spin;
   }
 };
 /// Stores a density rate only (walls), or a density itself (summation).
@@ -55,10 +76,11 @@ template <int D> class SphRhs final : public OdeSystem {
  public:
   explicit SphRhs(const Scene<D>& scene)
       : scene_(scene),
-        layout_{scene.n_moving, scene.particles.size()},
+        layout_{scene.n_moving, scene.particles.size(), scene.solid_begin},
         neighbors_(scene.domain_min, scene.domain_max, 2.0 * scene.options.smoothing_length,
                    scene.options.neighbor_skin),
         eos_{scene.fluid.rest_density, scene.fluid.sound_speed},
+        solid_eos_{scene.solid.rest_density, scene.has_solid() ? scene.solid.sound_speed() : 0.0},
         free_surface_{scene.options.free_surface_threshold * scene.fluid.rest_density} {
     const auto& P = scene.particles;
     const Index n = P.size();
@@ -67,8 +89,18 @@ template <int D> class SphRhs final : public OdeSystem {
     pressure_.assign(std::size_t(n), 0.0);
     volume_.assign(std::size_t(n), 0.0);
     p_over_rho2_.assign(std::size_t(n), 0.0);
-    fields_ = {position_.data(), velocity_.data(), nullptr,          pressure_.data(),
-               P.mass.data(),    P.kind.data(),     volume_.data(), p_over_rho2_.data()};
+    deviatoric_.assign(std::size_t(n), Mat<D>::Zero());
+    stress_over_rho2_.assign(std::size_t(n), Mat<D>::Zero());
+    artificial_stress_.assign(std::size_t(n), Mat<D>::Zero());
+    strain_term_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
+    spin_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
+    fields_ = {position_.data(), velocity_.data(),   nullptr,
+               pressure_.data(), P.mass.data(),      P.kind.data(),
+               volume_.data(),   p_over_rho2_.data(), deviatoric_.data(),
+               stress_over_rho2_.data(), artificial_stress_.data()};
+    target_.layout = layout_;
+    target_.strain_term = strain_term_.data();
+    target_.spin = spin_.data();
     limits_.cfl = scene.options.cfl;
     if (scene.options.kernel == KernelKind::wendland_c2)
       build_passes(WendlandC2<D>(scene.options.smoothing_length));
@@ -87,6 +119,8 @@ template <int D> class SphRhs final : public OdeSystem {
       layout_.velocity(y, i) = P.velocity[i];
     }
     for (Index i = 0; i < layout_.n_total; ++i) layout_.density(y, i) = P.density[i];
+    for (Index i = layout_.solid_begin; i < layout_.n_moving; ++i)
+      std::fill(layout_.stress(y, i), layout_.stress(y, i) + sym_components<D>, 0.0);
   }
 
   /// Fills positions, velocities and pressures of all particles from y (probes and frames read
@@ -107,7 +141,17 @@ template <int D> class SphRhs final : public OdeSystem {
       volume_[i] = m[i] / rho[i];
       p_over_rho2_[i] = pressure_[i] / (rho[i] * rho[i]);
     }
+    const bool artificial_stress = scene_.has(Term::artificial_stress);
+    const Real e = scene_.solid_options.artificial_stress_e;
+#pragma omp parallel for schedule(static)
+    for (Index i = layout_.solid_begin; i < layout_.n_moving; ++i) {
+      deviatoric_[i] = unpack_symmetric<D>(layout_.stress(y, i));
+      const Mat<D> sigma = deviatoric_[i] - pressure_[i] * Mat<D>::Identity();
+      stress_over_rho2_[i] = sigma / (rho[i] * rho[i]);
+      if (artificial_stress) artificial_stress_[i] = artificial_stress_tensor<D>(sigma, rho[i], e);
+    }
   }
+  const std::vector<Mat<D>>& deviatoric_stresses() const { return deviatoric_; }
   const std::vector<Vec<D>>& positions() const { return position_; }
   const std::vector<Vec<D>>& velocities() const { return velocity_; }
   const std::vector<Real>& pressures() const { return pressure_; }
@@ -116,9 +160,12 @@ template <int D> class SphRhs final : public OdeSystem {
     const auto start = std::chrono::steady_clock::now();
     unpack(y);
     neighbors_.update(position_, layout_.n_moving);
-    target_ = {ydot + layout_.position_offset(), ydot + layout_.velocity_offset(),
-               ydot + layout_.density_offset()};
+    target_.drdt = ydot + layout_.position_offset();
+    target_.dvdt = ydot + layout_.velocity_offset();
+    target_.drhodt = ydot + layout_.density_offset();
+    target_.dSdt = ydot + layout_.stress_offset();
     for (const auto& pass : passes_) pass->run(neighbors_, fields_);
+    hold_clamped(ydot);
     check_rates(ydot);
     ++evaluations_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -129,15 +176,39 @@ template <int D> class SphRhs final : public OdeSystem {
     const Index M = layout_.n_moving;
 #pragma omp parallel for schedule(static) reduction(max : v_max)
     for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
-    return limits_.max_step(scene_.options.smoothing_length, scene_.fluid.sound_speed, v_max, a_max_,
-                            scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density);
+    const Real c = std::max(scene_.has_fluid() ? scene_.fluid.sound_speed : 0.0,
+                            scene_.has_solid() ? scene_.solid.wave_speed() : 0.0);
+    const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
+    return limits_.max_step(scene_.options.smoothing_length, c, v_max, a_max_, nu);
   }
 
   void component_scales(Real* scale) const override {
     const std::size_t nr = std::size_t(D * layout_.n_moving);
     std::fill(scale, scale + nr, scene_.spacing);
     std::fill(scale + nr, scale + 2 * nr, scene_.velocity_scale);
-    std::fill(scale + 2 * nr, scale + size(), scene_.fluid.rest_density);
+    const Real rho_scale = scene_.has_fluid() ? scene_.fluid.rest_density : scene_.solid.rest_density;
+    std::fill(scale + 2 * nr, scale + layout_.stress_offset(), rho_scale);
+    std::fill(scale + layout_.stress_offset(), scale + size(), scene_.stress_scale);
+  }
+
+  /// The predictor-corrector's update: explicit for every field but the solid stress, which
+  /// follows Eq. 28 (semi-implicit in the rotation) with D and W of the rate just evaluated.
+  /// y0 and y_out may be the same vector: each particle's stress is read before it is written.
+  void increment(const Real* y0, Real dt, const Real* rate, Real* y_out) override {
+    if (!scene_.has_solid() || !scene_.solid_options.semi_implicit_stress) {
+      OdeSystem::increment(y0, dt, rate, y_out);
+      return;
+    }
+    const std::size_t explicit_end = layout_.stress_offset();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < explicit_end; ++k) y_out[k] = y0[k] + dt * rate[k];
+    const Index begin = layout_.solid_begin, end = layout_.n_moving;
+#pragma omp parallel for schedule(static)
+    for (Index i = begin; i < end; ++i) {
+      const Index k = i - begin;
+      const Mat<D> S = semi_implicit_stress<D>(unpack_symmetric<D>(layout_.stress(y0, i)), strain_term_[k], spin_[k], dt);
+      pack_symmetric<D>(S, layout_.stress(y_out, i));
+    }
   }
 
   void finish_stage(Real, Real* y) override {
@@ -157,37 +228,60 @@ template <int D> class SphRhs final : public OdeSystem {
   template <class Kernel> void build_passes(const Kernel& kernel) {
     const auto& s = scene_;
     const Real h = s.options.smoothing_length;
-    const Index M = layout_.n_moving, N = layout_.n_total;
+    const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
     auto when = [&](Term t, auto term) { return s.has(t) ? std::optional(term) : std::nullopt; };
-    passes_.push_back(make_pass<D>(
-        0, M, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
+    if (s.has_fluid()) passes_.push_back(make_pass<D>(
+        0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when(Term::continuity, Continuity<D>{}),
         when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
         when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, h}),
         when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
         when(Term::gravity, Gravity<D>{s.gravity})));
+    if (M > F) {
+      const Real W_l0 = kernel.value(s.spacing);
+      passes_.push_back(make_pass<D>(
+          F, M, kernel, StoreSolidRates<D>{&target_},
+          std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
+          when(Term::continuity, Continuity<D>{}),
+          when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
+          when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.solid.sound_speed(), h}),
+          when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}),
+          when(Term::gravity, Gravity<D>{s.gravity})));
+    }
     if (N > M) passes_.push_back(make_pass<D>(M, N, kernel, StoreDensityRate<D>{&target_},
                                               std::tuple<Continuity<D>>{}));
     if (s.has(Term::density_summation))
-      summation_pass_ = make_pass<D>(0, M, kernel, StoreDensityRate<D>{&target_},
+      summation_pass_ = make_pass<D>(0, F, kernel, StoreDensityRate<D>{&target_},
                                      std::tuple<DensitySummation<D>>{{kernel.value(0.0)}});
   }
 
   void compute_pressure(const Real* rho) {
     const auto& P = scene_.particles;
-    const Index M = layout_.n_moving, N = layout_.n_total;
+    const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
     const bool free_surface = scene_.has(Term::free_surface);
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < M; ++i) {
+    for (Index i = 0; i < F; ++i) {
       const Real p = eos_.pressure(rho[i]);
       pressure_[i] = free_surface ? free_surface_.pressure(rho[i], p) : p;
     }
+#pragma omp parallel for schedule(static)
+    for (Index i = F; i < M; ++i) pressure_[i] = solid_eos_.pressure(rho[i]);
 #pragma omp parallel for schedule(static)
     for (Index i = M; i < N; ++i)
       if (P.pressure_source[i] == i) pressure_[i] = DummyWalls::wall_pressure(eos_.pressure(rho[i]));
 #pragma omp parallel for schedule(static)
     for (Index i = M; i < N; ++i)
       if (P.pressure_source[i] != i) pressure_[i] = pressure_[P.pressure_source[i]];
+  }
+
+  /// Clamped solid particles are held in place: zero position and velocity rates. Their density
+  /// and stress still evolve from the motion around them, so the clamp carries the bending
+  /// moment at the root (as SPHinXsys and PySPH constrain only the motion of a clamped part).
+  void hold_clamped(Real* ydot) const {
+    for (Index i = scene_.clamp_begin; i < layout_.n_moving; ++i) {
+      layout_.position(ydot, i).setZero();
+      layout_.velocity(ydot, i).setZero();
+    }
   }
 
   /// Finds the largest acceleration (for the force step limit) and stops a diverging run.
@@ -208,11 +302,13 @@ template <int D> class SphRhs final : public OdeSystem {
   const Scene<D>& scene_;
   StateLayout<D> layout_;
   NeighborList<D> neighbors_;
-  EquationOfState eos_;
+  EquationOfState eos_, solid_eos_;
   FreeSurface free_surface_;
   StepLimits limits_;
   std::vector<Vec<D>> position_, velocity_;
   std::vector<Real> pressure_, volume_, p_over_rho2_;
+  std::vector<Mat<D>> deviatoric_, stress_over_rho2_, artificial_stress_;
+  std::vector<Mat<D>> strain_term_, spin_;  // per solid particle, from the last evaluation
   ParticleFields<D> fields_;
   RateTarget<D> target_;
   std::vector<std::unique_ptr<PairPass<D>>> passes_;

@@ -108,7 +108,7 @@ template <int D> int run_scene(const RunSetup& setup) {
     rhs.unpack(y.data());
     const Real* rho = y.data() + rhs.layout().density_offset();
     if (probe) {
-      ProbeContext<D> ctx{scene, t, rhs.positions(), rhs.velocities(), rho, rhs.pressures()};
+      ProbeContext<D> ctx{scene, t, rhs.positions(), rhs.velocities(), rho, rhs.pressures(), rhs.deviatoric_stresses()};
       std::vector<double> row;
       for (const auto& pr : scene.probes) row.push_back(pr.evaluate(ctx));
       probes.write(t, row);
@@ -121,11 +121,23 @@ template <int D> int run_scene(const RunSetup& setup) {
       f.count = std::size_t(scene.particles.size());
       f.position.assign(3 * f.count, 0.0);
       f.velocity.assign(3 * f.count, 0.0);
-      for (std::size_t i = 0; i < f.count; ++i)
+      f.displacement.assign(3 * f.count, 0.0);
+      f.deviatoric_stress.assign(6 * f.count, 0.0);
+      f.von_mises.assign(f.count, 0.0);
+      for (std::size_t i = 0; i < f.count; ++i) {
         for (int d = 0; d < D; ++d) {
           f.position[3 * i + d] = rhs.positions()[i][d];
           f.velocity[3 * i + d] = rhs.velocities()[i][d];
+          f.displacement[3 * i + d] = rhs.positions()[i][d] - scene.particles.position[i][d];
         }
+        // Voigt order xx, yy, zz, xy, yz, xz; in 2D (plane strain) S_zz = -(S_xx + S_yy).
+        const Mat<D>& S = rhs.deviatoric_stresses()[i];
+        double* v = &f.deviatoric_stress[6 * i];
+        v[0] = S(0, 0), v[1] = S(1, 1), v[3] = S(0, 1);
+        if constexpr (D == 3) v[2] = S(2, 2), v[4] = S(1, 2), v[5] = S(0, 2);
+        else v[2] = -S.trace();
+        f.von_mises[i] = von_mises<D>(S);
+      }
       f.pressure = rhs.pressures();
       f.density.assign(rho, rho + f.count);
       f.mass = scene.particles.mass;
@@ -172,6 +184,11 @@ template <int D> int run_scene(const RunSetup& setup) {
   } catch (const DivergenceError& e) {
     status = std::string("failed: ") + e.what();
     exit_code = 3;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // a bug or a failed write: still say so in run.json
+    status = std::string("failed: error: ") + e.what();
+    exit_code = 1;
   }
   if (progress) std::fprintf(stderr, "\n");
   frames.close();
@@ -198,7 +215,7 @@ template <int D> int run_scene(const RunSetup& setup) {
   }
   write_json_atomic(dir + "/run.json", record);
   if (exit_code != 0) {
-    std::cerr << "sphfsi: run diverged: " << status.substr(8) << "\n";
+    std::cerr << "sphfsi: " << (exit_code == 3 ? "run diverged: " : "") << status.substr(8) << "\n";
     return exit_code;
   }
   if (o.plot) detail::run_plot_script(dir, o.quiet);

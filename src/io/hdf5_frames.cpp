@@ -77,6 +77,9 @@ void FrameWriter::write(const FrameData& f) {
   write_dataset(g, "pressure", f.pressure, f.count, 1, H5T_NATIVE_DOUBLE);
   write_dataset(g, "density", f.density, f.count, 1, H5T_NATIVE_DOUBLE);
   write_dataset(g, "mass", f.mass, f.count, 1, H5T_NATIVE_DOUBLE);
+  write_dataset(g, "displacement", f.displacement, f.count, 3, H5T_NATIVE_DOUBLE);
+  write_dataset(g, "deviatoric_stress", f.deviatoric_stress, f.count, 6, H5T_NATIVE_DOUBLE);
+  write_dataset(g, "von_mises", f.von_mises, f.count, 1, H5T_NATIVE_DOUBLE);
   write_dataset(g, "body", f.body, f.count, 1, H5T_NATIVE_INT32);
   write_dataset(g, "kind", f.kind, f.count, 1, H5T_NATIVE_INT32);
   H5Gclose(g);
@@ -100,8 +103,9 @@ void FrameWriter::write_xdmf() const {
     for (std::size_t k = 0; k < times_.size(); ++k) {
       const std::string g = "frames.h5:/frames/" + frame_name(k);
       const std::size_t n = counts_[k];
-      auto item = [&](const char* name, const char* type, int precision, bool vector) {
-        x << "      <DataItem Dimensions=\"" << n << (vector ? " 3" : "") << "\" NumberType=\"" << type
+      auto item = [&](const char* name, const char* type, int precision, int columns) {
+        x << "      <DataItem Dimensions=\"" << n << (columns > 1 ? " " + std::to_string(columns) : "")
+          << "\" NumberType=\"" << type
           << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << g << "/" << name << "</DataItem>\n";
       };
       char t[32];
@@ -109,14 +113,17 @@ void FrameWriter::write_xdmf() const {
       x << "   <Grid Name=\"frame" << k << "\" GridType=\"Uniform\">\n    <Time Value=\"" << t << "\"/>\n"
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
         << "    <Geometry GeometryType=\"XYZ\">\n";
-      item("position", "Float", 8, true);
+      item("position", "Float", 8, 3);
       x << "    </Geometry>\n";
-      const char* attrs[][3] = {{"velocity", "Vector", "Float"}, {"pressure", "Scalar", "Float"},
-                                {"density", "Scalar", "Float"},  {"mass", "Scalar", "Float"}, {"body", "Scalar", "Int"},
-                                {"kind", "Scalar", "Int"}};
+      struct Attr { const char *name, *type, *number; int columns; };
+      const Attr attrs[] = {{"velocity", "Vector", "Float", 3},     {"pressure", "Scalar", "Float", 1},
+                            {"density", "Scalar", "Float", 1},      {"mass", "Scalar", "Float", 1},
+                            {"displacement", "Vector", "Float", 3}, {"deviatoric_stress", "Tensor6", "Float", 6},
+                            {"von_mises", "Scalar", "Float", 1},    {"body", "Scalar", "Int", 1},
+                            {"kind", "Scalar", "Int", 1}};
       for (const auto& a : attrs) {
-        x << "    <Attribute Name=\"" << a[0] << "\" AttributeType=\"" << a[1] << "\" Center=\"Node\">\n";
-        item(a[0], a[2], a[2][0] == 'F' ? 8 : 4, a[1][0] == 'V');
+        x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.type << "\" Center=\"Node\">\n";
+        item(a.name, a.number, a.number[0] == 'F' ? 8 : 4, a.columns);
         x << "    </Attribute>\n";
       }
       x << "   </Grid>\n";

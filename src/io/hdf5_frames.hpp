@@ -1,6 +1,7 @@
 #pragma once
 // frames.h5: one group per frame (/frames/000000, ...), attribute `time`, datasets position and
-// velocity (N x 3, z = 0 in 2D), pressure, density, mass, body, kind; plus frames.xdmf so ParaView
+// velocity (N x 3, z = 0 in 2D), pressure, density, mass, body, kind, displacement (N x 3, from
+// the initial position), deviatoric_stress (N x 6, Voigt xx yy zz xy yz xz) and von_mises; plus frames.xdmf so ParaView
 // opens the series. The file is flushed after every frame and the XDMF index is replaced
 // atomically, so a run that stops keeps every frame written so far.
 #include <cstdint>
@@ -12,7 +13,9 @@ namespace sphfsi {
 struct FrameData {
   double time = 0.0;
   std::size_t count = 0;
-  std::vector<double> position, velocity;  // count x 3
+  std::vector<double> position, velocity, displacement;  // count x 3
+  std::vector<double> deviatoric_stress;   // count x 6: xx, yy, zz, xy, yz, xz [Pa]
+  std::vector<double> von_mises;           // count [Pa]
   std::vector<double> pressure, density, mass;  // count
   std::vector<std::int32_t> body, kind;    // count
 };

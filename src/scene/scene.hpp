@@ -1,6 +1,7 @@
 #pragma once
 // A scene: the bodies, materials and particles a case builds, and the terms it switches on.
 // Plain data: the right-hand side reads it, cases build it.
+#include <cmath>
 #include <functional>
 #include <sstream>
 #include <set>
@@ -21,7 +22,11 @@ enum class Term {
   xsph,                  // Eq. 41
   free_surface,          // §3
   dummy_walls,           // §3
-  gravity,
+  gravity,               // uniform body force per unit mass
+  velocity_gradient,     // Eq. 23-27 (solid)
+  jaumann_stress_rate,   // Eq. 6 (solid)
+  solid_stress_force,    // Eq. 21 (solid)
+  artificial_stress,     // Eq. 29-36 (solid, Gray et al. 2001)
 };
 inline const char* term_name(Term t) {
   switch (t) {
@@ -34,6 +39,10 @@ inline const char* term_name(Term t) {
     case Term::free_surface: return "free_surface";
     case Term::dummy_walls: return "dummy_walls";
     case Term::gravity: return "gravity";
+    case Term::velocity_gradient: return "velocity_gradient";
+    case Term::jaumann_stress_rate: return "jaumann_stress_rate";
+    case Term::solid_stress_force: return "solid_stress_force";
+    case Term::artificial_stress: return "artificial_stress";
   }
   return "?";
 }
@@ -44,6 +53,23 @@ struct FluidMaterial {
   Real rest_density = 1000.0;   // rho0 [kg/m^3]
   Real sound_speed = 0.0;       // c0 [m/s], c0^2 = beta / rho0 (Eq. 20)
   Real dynamic_viscosity = 0.0; // mu [Pa s]
+};
+
+/// A hypoelastic solid (METHOD §1): EOS P = c0^2 (rho - rho0) with c0^2 = K / rho0 (Eq. 20),
+/// deviatoric stress by the Jaumann rate with shear modulus G (Eq. 6).
+struct SolidMaterial {
+  Real rest_density = 0.0;   // rho0 [kg/m^3]
+  Real bulk_modulus = 0.0;   // K [Pa]
+  Real shear_modulus = 0.0;  // G = mu_s [Pa]
+  Real sound_speed() const { return std::sqrt(bulk_modulus / rest_density); }
+  /// Longitudinal wave speed sqrt((K + 4G/3) / rho0): the solid's fastest signal (step limit).
+  Real wave_speed() const { return std::sqrt((bulk_modulus + 4.0 / 3.0 * shear_modulus) / rest_density); }
+};
+
+struct SolidOptions {
+  Real artificial_stress_e = 0.3;   // Eq. 29-36
+  Real artificial_stress_n = 4.0;   // exponent of f_ab = W(r_ab) / W(l0)
+  bool semi_implicit_stress = true; // Eq. 28 in the predictor-corrector
 };
 
 struct SphOptions {
@@ -66,18 +92,28 @@ template <int D> struct Probe {
 template <int D> struct Scene {
   std::string case_name;
   ParticleSet<D> particles;
-  Index n_moving = 0;               // particles [0, n_moving) move; the rest are fixed walls
+  // Particle ranges: fluid [0, solid_begin), free solid [solid_begin, clamp_begin), clamped
+  // solid [clamp_begin, n_moving) (held in place: no motion, but stress and density evolve
+  // and they take part in every sum), then walls.
+  Index n_moving = 0;
+  Index solid_begin = 0;
+  Index clamp_begin = 0;
   std::vector<std::string> bodies;  // body names, indexed by ParticleSet::body
   Vec<D> domain_min, domain_max;    // particles outside this box end the run
   Real spacing = 0.0;               // dx [m]
   FluidMaterial fluid;
+  SolidMaterial solid;
   SphOptions options;
+  SolidOptions solid_options;
   Vec<D> gravity = Vec<D>::Zero();
   std::set<Term> terms;
-  Real velocity_scale = 1.0;        // sqrt(g H): scale of velocity errors [m/s]
+  Real velocity_scale = 1.0;        // scale of velocity errors, e.g. sqrt(g H) [m/s]
+  Real stress_scale = 1.0;          // scale of stress errors, e.g. G [Pa]
   std::vector<Probe<D>> probes;
 
   bool has(Term t) const { return terms.count(t) > 0; }
+  bool has_fluid() const { return solid_begin > 0; }
+  bool has_solid() const { return n_moving > solid_begin; }
 };
 
 /// What a probe sees: the current state of every particle.
@@ -88,6 +124,7 @@ template <int D> struct ProbeContext {
   const std::vector<Vec<D>>& velocity;
   const Real* density;
   const std::vector<Real>& pressure;
+  const std::vector<Mat<D>>& deviatoric_stress;  // zero but for solid particles
 };
 
 /// Throws InputError if a particle of the scene lies outside its domain.

@@ -1,0 +1,96 @@
+#include "cases/plate.hpp"
+
+#include <cmath>
+
+#include "cases/common.hpp"
+#include "cases/solid_common.hpp"
+
+namespace sphfsi {
+
+void declare_plate_parameters(Parameters& p) {
+  using C = Parameters::Check;
+  declare_solid_parameters(p, 1000.0, 3.25e6, 7.15e5);  // Gray's plate: E = 2.0 MPa, nu = 0.3975
+  p.real("plate_length", 0.2, "m", "free length L of the plate", C::positive);
+  p.real("plate_thickness", 0.02, "m", "thickness H of the plate", C::positive);
+  p.real("clamp_length", 0.08, "m", "length of the held insert behind the clamped end", C::non_negative);
+  p.set_default("dx", std::to_string(0.02 / 15));  // 15 particles across H
+  p.set_default("gravity", "0");
+  p.set_default("alpha", "1");
+  p.set_default("t_end", "0.6");
+  p.set_default("frame_interval", "0.02");
+  p.set_default("probe_interval", "0.001");
+  p.set_default("initial_pressure", "zero");
+}
+
+Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
+  Scene<2> s;
+  s.case_name = case_name;
+  s.bodies = {"plate", "clamp"};
+  const Real dx = p.get_real("dx"), L = p.get_real("plate_length"), H = p.get_real("plate_thickness");
+  const long nx = std::lround(L / dx), ny = std::lround(H / dx), nc = std::lround(p.get_real("clamp_length") / dx);
+  if (ny < 2) throw InputError("dx = " + std::to_string(dx) + ": the plate needs at least 2 particles across its thickness");
+  if (p.get_bool("artificial_stress") == false && p.get_real("alpha") == 0.0) {
+    // allowed: the hard case of the stability study
+  }
+  setup_sph(s, p);
+  setup_solid(s, p);
+  s.solid_begin = 0;
+  const Real rho = s.solid.rest_density, m = rho * dx * dx;
+  auto add_columns = [&](long first, long last, std::uint16_t body) {
+    for (long i = first; i < last; ++i)
+      for (long j = 0; j < ny; ++j) s.particles.add({(Real(i) + 0.5) * dx, -0.5 * H + (Real(j) + 0.5) * dx}, m, rho, Kind::solid, body);
+  };
+  add_columns(0, nx, 0);
+  s.clamp_begin = s.particles.size();
+  add_columns(-nc, 0, 1);
+  if (nc == 0) throw InputError("clamp_length: the plate needs a clamp (a held insert of at least one spacing)");
+  s.n_moving = s.particles.size();
+  s.velocity_scale = 0.01 * s.solid.sound_speed();
+  const Real margin = 0.5 * L + 4 * dx;
+  s.domain_min = Vec<2>(-Real(nc) * dx - margin, -L - margin);
+  s.domain_max = Vec<2>(L + margin, L + margin);
+
+  // Tip: the free end's particle(s) closest to mid-thickness (one for odd ny, two for even).
+  std::vector<Index> tip;
+  for (Index i = 0; i < s.clamp_begin; ++i) {
+    const Vec<2>& x = s.particles.position[i];
+    if (std::abs(x[0] - (Real(nx) - 0.5) * dx) < 1e-9 && std::abs(x[1]) < 0.5 * dx + 1e-9) tip.push_back(i);
+  }
+  for (int axis : {0, 1})
+    s.probes.push_back({axis == 0 ? "tip_ux" : "tip_uy", [tip, axis](const ProbeContext<2>& c) {
+                          Real u = 0.0;
+                          for (Index i : tip) u += c.position[i][axis] - c.scene.particles.position[i][axis];
+                          return u / Real(tip.size());
+                        }});
+  s.probes.push_back({"kinetic_energy_J_per_m", [](const ProbeContext<2>& c) {
+                        Real e = 0.0;
+                        for (Index i = 0; i < c.scene.n_moving; ++i) e += 0.5 * c.scene.particles.mass[i] * c.velocity[i].squaredNorm();
+                        return e;
+                      }});
+  // Elastic energy: V (S:S / (4 G) + P^2 / (2 K)), with S_zz = -(S_xx + S_yy) in plane strain.
+  s.probes.push_back({"elastic_energy_J_per_m", [](const ProbeContext<2>& c) {
+                        const SolidMaterial& mat = c.scene.solid;
+                        Real e = 0.0;
+                        for (Index i = 0; i < c.scene.n_moving; ++i) {
+                          const Mat<2>& S = c.deviatoric_stress[i];
+                          const Real SS = S.squaredNorm() + sq(S.trace());
+                          const Real V = c.scene.particles.mass[i] / c.density[i];
+                          e += V * (SS / (4.0 * mat.shear_modulus) + sq(c.pressure[i]) / (2.0 * mat.bulk_modulus));
+                        }
+                        return e;
+                      }});
+  return s;
+}
+
+std::vector<double> zero_crossings(const ProbeTable& probes, const std::string& column, double offset) {
+  const auto u = probes.column(column);
+  std::vector<double> t;
+  for (std::size_t k = 1; k < u.size(); ++k) {
+    const double a = u[k - 1] - offset, b = u[k] - offset;
+    if (probes.time[k - 1] > 0.0 && a != b && ((a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0)))
+      t.push_back(probes.time[k - 1] + (probes.time[k] - probes.time[k - 1]) * a / (a - b));
+  }
+  return t;
+}
+
+}  // namespace sphfsi

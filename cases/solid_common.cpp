@@ -1,0 +1,55 @@
+#include "cases/solid_common.hpp"
+
+#include <sstream>
+
+namespace sphfsi {
+
+void declare_solid_parameters(Parameters& p, double rho, double bulk, double shear) {
+  using C = Parameters::Check;
+  p.real("rho_solid", rho, "kg/m^3", "solid rest density", C::positive);
+  p.real("bulk_modulus", bulk, "Pa", "solid bulk modulus K (c0^2 = K / rho0, Eq. 20)", C::any);
+  p.real("shear_modulus", shear, "Pa", "solid shear modulus G (Eq. 6)", C::any);
+  p.real_or_auto("youngs_modulus", std::nullopt, "Pa", "Young's modulus E; with poisson_ratio replaces bulk_modulus and shear_modulus", C::any);
+  p.real_or_auto("poisson_ratio", std::nullopt, "", "Poisson's ratio, in (-1, 0.5); with youngs_modulus", C::any);
+  p.boolean("artificial_stress", true, "Gray's artificial stress against the tensile instability (Eq. 29-36)");
+  p.real("artificial_stress_e", 0.3, "", "artificial stress factor e", C::non_negative);
+  p.real("artificial_stress_n", 4.0, "", "artificial stress exponent n", C::positive);
+  p.text("stress_update", "semi_implicit", "pc's stress update: semi_implicit (Eq. 28) or explicit (the Jaumann rate, Eq. 6)",
+         {"semi_implicit", "explicit"});
+}
+
+SolidMaterial solid_material(const Parameters& p) {
+  SolidMaterial m;
+  m.rest_density = p.get_real("rho_solid");
+  const auto E = p.get_real_or_auto("youngs_modulus"), nu = p.get_real_or_auto("poisson_ratio");
+  if (E.has_value() != nu.has_value())
+    throw InputError("youngs_modulus and poisson_ratio go together: set both or neither");
+  if (E) {
+    if (!(*E > 0.0)) throw InputError("youngs_modulus = " + std::to_string(*E) + ": must be greater than zero");
+    if (!(*nu > -1.0 && *nu < 0.5))
+      throw InputError("poisson_ratio = " + std::to_string(*nu) + ": must lie in (-1, 0.5)");
+    m.bulk_modulus = *E / (3.0 * (1.0 - 2.0 * *nu));
+    m.shear_modulus = *E / (2.0 * (1.0 + *nu));
+  } else {
+    m.bulk_modulus = p.get_real("bulk_modulus");
+    m.shear_modulus = p.get_real("shear_modulus");
+  }
+  if (!(m.bulk_modulus > 0.0)) throw InputError("bulk_modulus must be greater than zero");
+  if (!(m.shear_modulus > 0.0)) throw InputError("shear_modulus must be greater than zero");
+  return m;
+}
+
+template <int D> void setup_solid(Scene<D>& s, const Parameters& p) {
+  s.solid = solid_material(p);
+  s.solid_options.artificial_stress_e = p.get_real("artificial_stress_e");
+  s.solid_options.artificial_stress_n = p.get_real("artificial_stress_n");
+  s.solid_options.semi_implicit_stress = p.get_text("stress_update") == "semi_implicit";
+  s.stress_scale = s.solid.shear_modulus;
+  s.terms.insert({Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force});
+  if (p.get_bool("artificial_stress")) s.terms.insert(Term::artificial_stress);
+}
+
+template void setup_solid<2>(Scene<2>&, const Parameters&);
+template void setup_solid<3>(Scene<3>&, const Parameters&);
+
+}  // namespace sphfsi

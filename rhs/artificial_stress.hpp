@@ -1,0 +1,34 @@
+#pragma once
+// Artificial stress against the tensile instability (Gray, Monaghan & Swift 2001), METHOD.md
+// Eq. 29-36.
+#include <Eigen/Eigenvalues>
+
+#include "rhs/pair_geometry.hpp"
+
+namespace sphfsi {
+
+/// R_i for a particle with total stress sigma and density rho: in principal axes
+/// R_kk = -e sigma_kk / rho^2 where sigma_kk > 0 (tension), else 0; rotated back.
+template <int D> Mat<D> artificial_stress_tensor(const Mat<D>& sigma, Real rho, Real e) {
+  Eigen::SelfAdjointEigenSolver<Mat<D>> eig;
+  eig.computeDirect(sigma);
+  Vec<D> r;
+  for (int k = 0; k < D; ++k) r[k] = eig.eigenvalues()[k] > 0.0 ? -e * eig.eigenvalues()[k] / (rho * rho) : 0.0;
+  return eig.eigenvectors() * r.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+/// The artificial stress force:  dv_i/dt += sum_j m_j (R_i + R_j) f_ij^n . gradW_ij,
+/// f_ij = W(r_ij) / W(l0), l0 the initial particle spacing, n = 4.
+template <int D> struct ArtificialStress {
+  Real inv_W_l0;  // 1 / W(l0)
+  Real exponent;  // n
+
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
+                RateAccumulator<D>& acc) const {
+    const Real fij = g.W_ij * inv_W_l0;
+    const Real fn = exponent == 4.0 ? sq(sq(fij)) : std::pow(fij, exponent);
+    acc.dvdt.noalias() += f.m[j] * fn * (f.artificial_stress[i] + f.artificial_stress[j]) * g.gradW_ij;
+  }
+};
+
+}  // namespace sphfsi
