@@ -6,6 +6,7 @@ add_executable(sphfsi_tests
   unit/test_neighbors.cpp
   unit/test_sph_operators.cpp
   unit/test_integrators.cpp
+  unit/test_solid.cpp
   validation/test_fluid_cases.cpp
 )
 target_link_libraries(sphfsi_tests PRIVATE sphfsi_lib Catch2::Catch2)

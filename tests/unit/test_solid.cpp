@@ -1,0 +1,173 @@
+// Hypoelastic solid terms: objectivity, Hooke's law, the artificial stress, momentum, Eq. 28.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "rhs/artificial_stress.hpp"
+#include "rhs/semi_implicit_stress.hpp"
+#include "rhs/sph_rhs.hpp"
+#include "src/scene/geometry.hpp"
+
+using namespace sphfsi;
+
+namespace {
+
+constexpr double G = 7.15e5, K = 3.25e6, RHO = 1000.0, DX = 0.01;
+
+/// A block of solid particles (cell centres of spacing DX), velocity v = A x (+ optional spin),
+/// stress S0 everywhere; no clamp, no walls, the solid terms only.
+Scene<2> solid_block(const Mat<2>& A, const Mat<2>& S0, bool with_terms) {
+  Scene<2> s;
+  s.case_name = "test";
+  s.bodies = {"solid"};
+  s.spacing = DX;
+  s.solid = {RHO, K, G};
+  s.options.smoothing_length = 1.3 * DX;
+  s.options.alpha = 0.5;
+  s.options.xsph_epsilon = 0.5;
+  s.terms = {Term::continuity, Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force};
+  if (with_terms) s.terms.insert({Term::artificial_stress, Term::artificial_viscosity, Term::xsph});
+  add_block<2>(s.particles, Vec<2>::Zero(), Vec<2>::Constant(12 * DX), DX, RHO * DX * DX,
+               [](const Vec<2>&) { return RHO; }, Kind::solid, 0);
+  for (Index i = 0; i < s.particles.size(); ++i) s.particles.velocity[i] = A * s.particles.position[i];
+  s.n_moving = s.clamp_begin = s.particles.size();
+  s.solid_begin = 0;
+  s.domain_min = Vec<2>::Constant(-DX);
+  s.domain_max = Vec<2>::Constant(13 * DX);
+  (void)S0;
+  return s;
+}
+
+struct Evaluated {
+  std::vector<Real> y, ydot;
+};
+
+Evaluated evaluate(const Scene<2>& s, SphRhs<2>& rhs, const Mat<2>& S0) {
+  Evaluated e{std::vector<Real>(rhs.size()), std::vector<Real>(rhs.size())};
+  rhs.initial_state(e.y.data());
+  for (Index i = 0; i < s.n_moving; ++i) pack_symmetric<2>(S0, rhs.layout().stress(e.y.data(), i));
+  rhs.rhs(0.0, e.y.data(), e.ydot.data());
+  return e;
+}
+
+bool interior(const Vec<2>& x) { return (x.array() > 4 * DX).all() && (x.array() < 8 * DX).all(); }
+
+}  // namespace
+
+TEST_CASE("a rigid rotation gives zero strain rate and zero Jaumann stress rate", "[solid]") {
+  const double omega = 3.0;
+  Mat<2> A;
+  A << 0.0, -omega, omega, 0.0;  // v = omega (-y, x)
+  const Mat<2> W = 0.5 * (A - A.transpose());
+  Mat<2> S0;
+  S0 << 2e3, 5e2, 5e2, -1e3;
+  const Scene<2> s = solid_block(A, S0, false);
+  SphRhs<2> rhs_unstressed(s), rhs_stressed(s);
+  const auto e0 = evaluate(s, rhs_unstressed, Mat<2>::Zero());
+  const auto e1 = evaluate(s, rhs_stressed, S0);
+  int checked = 0;
+  for (Index i = 0; i < s.n_moving; ++i) {
+    if (!interior(s.particles.position[i])) continue;
+    ++checked;
+    // No strain: an unstressed body stays unstressed, and its density does not change.
+    CHECK(unpack_symmetric<2>(rhs_unstressed.layout().stress(e0.ydot.data(), i)).norm() < 1e-9 * G * omega);
+    CHECK(std::abs(rhs_unstressed.layout().density(e0.ydot.data(), i)) < 1e-9 * RHO * omega);
+    // A stressed body: the stress only turns with the body (the Jaumann rate is zero), so its
+    // invariants do not change: tr(dS/dt) = 0 and S : dS/dt = 0 ...
+    const Mat<2> dSdt = unpack_symmetric<2>(rhs_stressed.layout().stress(e1.ydot.data(), i));
+    const double scale = S0.norm() * omega;
+    CHECK(std::abs(dSdt.trace()) < 1e-9 * scale);
+    CHECK(std::abs((S0.array() * dSdt.array()).sum()) < 1e-9 * S0.norm() * scale);
+    // ... and it turns at the body's rate (within the lattice's 1.5 % gradient error).
+    CHECK((dSdt - (S0 * W.transpose() + W * S0)).norm() < 0.015 * (S0 * W.transpose() + W * S0).norm());
+  }
+  CHECK(checked > 4);
+}
+
+TEST_CASE("a uniform small compression gives Hooke's stress rate", "[solid]") {
+  const double rate = 0.01;  // 1 % per second in x
+  Mat<2> A;
+  A << -rate, 0.0, 0.0, 0.0;
+  const Scene<2> s = solid_block(A, Mat<2>::Zero(), false);
+  SphRhs<2> rhs(s);
+  const auto e = evaluate(s, rhs, Mat<2>::Zero());
+  // Plane strain Hooke, rate form: dsigma/dt = lambda tr(D) I + 2 G D, lambda = K - 2G/3,
+  // with dsigma/dt = dS/dt - c0^2 drho/dt I (Eq. 20) and c0^2 = K / rho0.
+  const Mat<2> D = A;
+  const Mat<2> hooke = (K - 2.0 * G / 3.0) * D.trace() * Mat<2>::Identity() + 2.0 * G * D;
+  int checked = 0;
+  for (Index i = 0; i < s.n_moving; ++i) {
+    if (!interior(s.particles.position[i])) continue;
+    ++checked;
+    const Mat<2> dSdt = unpack_symmetric<2>(rhs.layout().stress(e.ydot.data(), i));
+    const Mat<2> dsigma = dSdt - K / RHO * rhs.layout().density(e.ydot.data(), i) * Mat<2>::Identity();
+    // The SPH gradient on a lattice at h = 1.3 dx carries about 1 % (see the linear-field test).
+    CHECK((dsigma - hooke).norm() < 0.015 * hooke.norm());
+  }
+  CHECK(checked > 4);
+}
+
+TEST_CASE("the artificial stress is zero in compression and opposes tension", "[solid]") {
+  const double e = 0.3, rho = 1000.0;
+  Mat<2> compression;
+  compression << -3e4, 1e3, 1e3, -2e4;
+  CHECK(artificial_stress_tensor<2>(compression, rho, e).norm() == 0.0);
+  Mat<2> tension;
+  tension << 4e4, 0.0, 0.0, -1e4;
+  const Mat<2> R = artificial_stress_tensor<2>(tension, rho, e);
+  CHECK(R(0, 0) == Approx(-e * 4e4 / (rho * rho)));
+  CHECK(R(1, 1) == Approx(0.0).margin(1e-15));
+  // Rotated tension: R rotates with it (principal axes).
+  const double c = std::cos(0.4), sn = std::sin(0.4);
+  Mat<2> Q;
+  Q << c, -sn, sn, c;
+  const Mat<2> R_rot = artificial_stress_tensor<2>(Q * tension * Q.transpose(), rho, e);
+  CHECK((R_rot - Q * R * Q.transpose()).norm() < 1e-12 * R.norm());
+  // In 3D too.
+  Mat<3> t3 = Mat<3>::Zero();
+  t3(2, 2) = 1e4;
+  t3(0, 0) = -5e3;
+  CHECK(artificial_stress_tensor<3>(t3, rho, e)(2, 2) == Approx(-e * 1e4 / (rho * rho)));
+}
+
+TEST_CASE("solid pair forces conserve linear momentum", "[solid]") {
+  std::mt19937 gen(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Scene<2> s = solid_block(Mat<2>::Zero(), Mat<2>::Zero(), true);
+  for (auto& x : s.particles.position) x += 0.2 * DX * Vec<2>(u(gen), u(gen));
+  for (auto& v : s.particles.velocity) v = Vec<2>(u(gen), u(gen));
+  for (auto& r : s.particles.density) r = RHO * (1.0 + 0.01 * u(gen));
+  SphRhs<2> rhs(s);
+  std::vector<Real> y(rhs.size()), ydot(rhs.size());
+  rhs.initial_state(y.data());
+  for (Index i = 0; i < s.n_moving; ++i) {
+    Mat<2> S;
+    S << 1e4 * u(gen), 1e4 * u(gen), 0.0, 1e4 * u(gen);
+    S(1, 0) = S(0, 1);
+    pack_symmetric<2>(S, rhs.layout().stress(y.data(), i));
+  }
+  rhs.rhs(0.0, y.data(), ydot.data());
+  Vec<2> total = Vec<2>::Zero(), scale = Vec<2>::Zero();
+  for (Index i = 0; i < s.n_moving; ++i) {
+    total += s.particles.mass[i] * rhs.layout().velocity(ydot.data(), i);
+    scale += s.particles.mass[i] * rhs.layout().velocity(ydot.data(), i).cwiseAbs();
+  }
+  CHECK(std::abs(total[0]) < 1e-12 * scale[0]);
+  CHECK(std::abs(total[1]) < 1e-12 * scale[1]);
+}
+
+TEST_CASE("the semi-implicit stress update (Eq. 28) agrees with the Jaumann rate to O(dt^2)", "[solid]") {
+  Mat<2> S, E, W;
+  S << 1.0, 0.3, 0.3, -0.5;
+  E << 0.2, 0.1, 0.1, -0.4;
+  W << 0.0, 0.7, -0.7, 0.0;
+  double previous = 0.0;
+  for (double dt : {1e-2, 5e-3, 2.5e-3}) {
+    const double diff = (semi_implicit_stress<2>(S, E, W, dt) - (S + dt * (E + S * W.transpose() + W * S))).norm();
+    if (previous > 0.0) CHECK(previous / diff == Approx(4.0).epsilon(0.05));
+    previous = diff;
+  }
+  // And it solves its own equation exactly.
+  const double dt = 0.01;
+  const Mat<2> Sn = semi_implicit_stress<2>(S, E, W, dt);
+  CHECK(((Sn - S) / dt - (E + Sn * W.transpose() + W * Sn)).norm() < 1e-12);
+}
