@@ -113,7 +113,50 @@ def plot_hydrostatic(run_dir, run, probes):
     plt.close(fig)
 
 
-CASE_PLOTS = {"dam-break": plot_dam_break, "gate-flow": plot_gate_flow, "hydrostatic-tank": plot_hydrostatic}
+def thin_plate(run):
+    """Thin-plate (Euler-Bernoulli, plane strain) first mode: period and tip amplitude."""
+    p = run["parameters"]
+    K, G, rho = p["bulk_modulus"], p["shear_modulus"], p["rho_solid"]
+    if p.get("youngs_modulus") not in (None, "auto"):
+        E, nu = p["youngs_modulus"], p["poisson_ratio"]
+    else:
+        E, nu = 9 * K * G / (3 * K + G), (3 * K - 2 * G) / (2 * (3 * K + G))
+    L, H = p["plate_length"], p["plate_thickness"]
+    k = p.get("kL", 1.875) / L
+    omega = np.sqrt(E * H**2 * k**4 / (12 * rho * (1 - nu**2)))
+    c0 = np.sqrt(K / rho)
+    return omega, c0, L
+
+
+# Table 1 of the paper (A/L, T c0/L).
+TABLE1 = [("this paper", 0.125, 80.95), ("Antoci 2007", 0.124, 81.5), ("Gray 2001", 0.125, 82.0),
+          ("thin-plate theory", 0.115, 72.39)]
+
+
+def plot_oscillating_plate(run_dir, run, probes):
+    omega, c0, L = thin_plate(run)
+    v0L = run["parameters"]["v0L"]
+    t = probes["t"]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(t, probes["tip_uy"] / L, "k-", label=f"sphfsi ({run['integrator']['name']}, dx = {run['parameters']['dx']:.4g} m)")
+    ax.plot(t, v0L * c0 / omega * np.sin(omega * t) / L, "b--", label="thin-plate theory")
+    res = run.get("results", {})
+    lines = [f"{n}: {a:.3f} / {T:.2f}" for n, a, T in TABLE1]
+    if "amplitude_over_L" in res and "period_c0_over_L" in res:
+        lines.insert(0, f"sphfsi: {res['amplitude_over_L']:.3f} / {res['period_c0_over_L']:.2f}")
+    ax.text(0.98, 0.02, "A/L / T c0/L\n" + "\n".join(lines), transform=ax.transAxes, ha="right", va="bottom",
+            fontsize=8, family="monospace", bbox=dict(fc="white", alpha=0.8))
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("tip $u_y$ / L")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper right")
+    ax.set_title("Oscillating plate: tip displacement")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "tip_history.png"), dpi=120)
+    plt.close(fig)
+
+
+CASE_PLOTS = {"oscillating-plate": plot_oscillating_plate, "dam-break": plot_dam_break, "gate-flow": plot_gate_flow, "hydrostatic-tank": plot_hydrostatic}
 
 
 def main(run_dir):

@@ -29,9 +29,7 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
   const Real dx = p.get_real("dx"), L = p.get_real("plate_length"), H = p.get_real("plate_thickness");
   const long nx = std::lround(L / dx), ny = std::lround(H / dx), nc = std::lround(p.get_real("clamp_length") / dx);
   if (ny < 2) throw InputError("dx = " + std::to_string(dx) + ": the plate needs at least 2 particles across its thickness");
-  if (p.get_bool("artificial_stress") == false && p.get_real("alpha") == 0.0) {
-    // allowed: the hard case of the stability study
-  }
+  if (nc == 0) throw InputError("clamp_length: the plate needs a clamp (a held insert of at least one spacing)");
   setup_sph(s, p);
   setup_solid(s, p);
   s.solid_begin = 0;
@@ -43,7 +41,6 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
   add_columns(0, nx, 0);
   s.clamp_begin = s.particles.size();
   add_columns(-nc, 0, 1);
-  if (nc == 0) throw InputError("clamp_length: the plate needs a clamp (a held insert of at least one spacing)");
   s.n_moving = s.particles.size();
   s.velocity_scale = 0.01 * s.solid.sound_speed();
   const Real margin = 0.5 * L + 4 * dx;

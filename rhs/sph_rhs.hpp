@@ -84,6 +84,11 @@ template <int D> class SphRhs final : public OdeSystem {
         free_surface_{scene.options.free_surface_threshold * scene.fluid.rest_density} {
     const auto& P = scene.particles;
     const Index n = P.size();
+    if (!(scene.solid_begin >= 0 && scene.solid_begin <= scene.clamp_begin && scene.clamp_begin <= scene.n_moving &&
+          scene.n_moving <= n))
+      throw std::logic_error("scene particle ranges are inconsistent");
+    if (scene.has_solid() && !(scene.solid.rest_density > 0.0))
+      throw std::logic_error("scene has solid particles but no solid material (set solid_begin = n_moving for fluid only)");
     position_ = P.position;
     velocity_.assign(std::size_t(n), Vec<D>::Zero());
     pressure_.assign(std::size_t(n), 0.0);

@@ -70,6 +70,18 @@ class BadInput(unittest.TestCase):
         self.assert_input_error(run("run", "dam-break", "--set", "column_height=0.7", *self.out()),
                                 "outside the domain")
 
+    def test_bad_solid_material(self):
+        for sets, words in [(["shear_modulus=0"], ["shear_modulus", "greater than zero"]),
+                            (["bulk_modulus=-3e6"], ["bulk_modulus", "greater than zero"]),
+                            (["youngs_modulus=2e6", "poisson_ratio=0.5"], ["poisson_ratio", "(-1, 0.5)"]),
+                            (["youngs_modulus=2e6", "poisson_ratio=-1.2"], ["poisson_ratio", "(-1, 0.5)"]),
+                            (["youngs_modulus=-2e6", "poisson_ratio=0.3"], ["youngs_modulus", "greater than zero"]),
+                            (["youngs_modulus=2e6"], ["youngs_modulus and poisson_ratio"]),
+                            (["clamp_length=0"], ["clamp"])]:
+            with self.subTest(sets=sets):
+                args = [a for kv in sets for a in ("--set", kv)]
+                self.assert_input_error(run("run", "oscillating-plate", *args, *self.out()), *words)
+
     def test_gate_flow_is_2d_only(self):
         self.assert_input_error(run("run", "gate-flow", "--set", "dim=3", *self.out()), "2D only")
 
@@ -205,7 +217,7 @@ class Commands(unittest.TestCase):
         self.assertIn("sphfsi", v.stdout)
         c = run("cases")
         self.assertEqual(c.returncode, 0)
-        for name in ["hydrostatic-tank", "dam-break", "gate-flow"]:
+        for name in ["hydrostatic-tank", "dam-break", "gate-flow", "oscillating-plate"]:
             self.assertIn(name, c.stdout)
         p = run("cases", "--parameters")
         self.assertIn("frame_interval", p.stdout)

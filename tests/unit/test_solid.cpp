@@ -151,6 +151,7 @@ TEST_CASE("solid pair forces conserve linear momentum", "[solid]") {
     total += s.particles.mass[i] * rhs.layout().velocity(ydot.data(), i);
     scale += s.particles.mass[i] * rhs.layout().velocity(ydot.data(), i).cwiseAbs();
   }
+  CHECK(scale.minCoeff() > 0.0);
   CHECK(std::abs(total[0]) < 1e-12 * scale[0]);
   CHECK(std::abs(total[1]) < 1e-12 * scale[1]);
 }

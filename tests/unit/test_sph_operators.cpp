@@ -81,7 +81,7 @@ template <int D> Scene<D> random_fluid_scene(unsigned seed, bool with_terms) {
     for (int d = 0; d < D; ++d) x[d] += 0.3 * dx * u(gen);
   for (auto& v : s.particles.velocity)
     for (int d = 0; d < D; ++d) v[d] = u(gen);
-  s.n_moving = s.particles.size();
+  s.n_moving = s.solid_begin = s.clamp_begin = s.particles.size();  // all fluid
   s.domain_min = Vec<D>::Constant(-dx);
   s.domain_max = Vec<D>::Constant(10 * dx);
   return s;
@@ -100,7 +100,10 @@ template <int D> void momentum_test() {
       momentum_rate += s.particles.mass[i] * a;
       scale += s.particles.mass[i] * a.cwiseAbs();
     }
-    for (int d = 0; d < D; ++d) CHECK(std::abs(momentum_rate[d]) <= 1e-12 * scale[d]);
+    for (int d = 0; d < D; ++d) {
+      CHECK(scale[d] > 0.0);  // the forces are there ...
+      CHECK(std::abs(momentum_rate[d]) <= 1e-12 * scale[d]);  // ... and cancel in pairs
+    }
   }
 }
 
