@@ -47,6 +47,7 @@ add_library(sphfsi_lib STATIC
   cases/solid_common.cpp
   cases/plate.cpp
   cases/oscillating_plate.cpp
+  cases/plate_under_load.cpp
   src/app/runner.cpp
   src/app/runner_2d.cpp
   src/app/runner_3d.cpp

@@ -156,7 +156,27 @@ def plot_oscillating_plate(run_dir, run, probes):
     plt.close(fig)
 
 
-CASE_PLOTS = {"oscillating-plate": plot_oscillating_plate, "dam-break": plot_dam_break, "gate-flow": plot_gate_flow, "hydrostatic-tank": plot_hydrostatic}
+def plot_plate_under_load(run_dir, run, probes):
+    load = run["parameters"]["load"]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(probes["t"], probes["tip_uy"], "k-", label=f"sphfsi ({run['integrator']['name']}, dx = {run['parameters']['dx']:.4g} m)")
+    path = f"plate_under_load/fem_tip_load{load:g}.csv"
+    try:
+        _, fem = read_reference(path)
+        ax.plot(fem[:, 0], fem[:, 1], "r--", label="linear-elastic FEM (analysis/plate_fem.py)")
+    except OSError:
+        pass
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("tip $u_y$ [m]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title(f"Plate under a body force of {load:g} N/kg")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "tip_history.png"), dpi=120)
+    plt.close(fig)
+
+
+CASE_PLOTS = {"oscillating-plate": plot_oscillating_plate, "plate-under-load": plot_plate_under_load, "dam-break": plot_dam_break, "gate-flow": plot_gate_flow, "hydrostatic-tank": plot_hydrostatic}
 
 
 def main(run_dir):

@@ -8,10 +8,11 @@ CaseInfo hydrostatic_tank_case();
 CaseInfo dam_break_case();
 CaseInfo gate_flow_case();
 CaseInfo oscillating_plate_case();
+CaseInfo plate_under_load_case();
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {hydrostatic_tank_case(), dam_break_case(), gate_flow_case(),
-                                               oscillating_plate_case()};
+                                               oscillating_plate_case(), plate_under_load_case()};
   return cases;
 }
 

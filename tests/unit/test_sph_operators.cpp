@@ -35,7 +35,9 @@ template <int D> double linear_gradient_error(double h_factor) {
   list.update(P.position, n);
   std::vector<Vec<D>> grad(std::size_t(n), Vec<D>::Zero()), v(std::size_t(n), Vec<D>::Zero());
   std::vector<Real> p(std::size_t(n), 0.0);
-  const ParticleFields<D> f{P.position.data(), v.data(), P.density.data(), p.data(), P.mass.data(), P.kind.data()};
+  ParticleFields<D> f{};  // only what the test term reads
+  f.r = P.position.data(), f.v = v.data(), f.rho = P.density.data(), f.p = p.data(), f.m = P.mass.data();
+  f.kind = P.kind.data();
   Vec<D> a;
   for (int d = 0; d < D; ++d) a[d] = 1.0 + 0.5 * d;
   gather_pairs<D>(0, n, list, kernel, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});

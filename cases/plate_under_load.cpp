@@ -1,0 +1,75 @@
+// plate-under-load (METHOD §6.2, second test): the clamped plate from rest under a uniform body
+// force upwards; compared with a linear-elastic finite-element solution (reference/plate_under_load).
+#include <cmath>
+
+#include "cases/plate.hpp"
+#include "cases/registry.hpp"
+#include "src/io/reference_data.hpp"
+
+namespace sphfsi {
+namespace {
+
+void declare(Parameters& p) {
+  declare_plate_parameters(p);
+  p.real("load", 100.0, "N/kg", "uniform body force on the plate, upwards");
+  p.set_default("t_end", "0.5");
+}
+
+Scene<2> build(const Parameters& p) {
+  Scene<2> s = build_plate(p, "plate-under-load");
+  s.gravity = Vec<2>(0.0, p.get_real("load"));
+  if (s.gravity.norm() > 0.0) s.terms.insert(Term::gravity);
+  const Real L = p.get_real("plate_length");
+  // Velocity scale for the error weights: the tip speed of a deflection of the order of the
+  // static one, L^4 load / (8 E I) over a quarter period.
+  s.velocity_scale = std::max(1e-3, std::abs(p.get_real("load")) * 0.05 * L / s.solid.wave_speed() * 10.0);
+  return s;
+}
+
+/// Peak tip deflection (the first maximum of tip_uy) and the period of the oscillation about
+/// the mean deflection; against the FEM reference for this load when the reference has one.
+nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
+  const auto uy = probes.column("tip_uy");
+  nlohmann::json r;
+  double mean = 0.0;
+  for (double u : uy) mean += u;
+  mean /= double(uy.size());
+  r["tip_uy_mean_m"] = mean;
+  for (std::size_t k = 1; k + 1 < uy.size(); ++k)
+    if (uy[k] >= uy[k - 1] && uy[k] > uy[k + 1]) {
+      r["tip_uy_peak_m"] = uy[k];
+      r["tip_uy_peak_time_s"] = probes.time[k];
+      break;
+    }
+  const auto crossings = zero_crossings(probes, "tip_uy", mean);
+  if (crossings.size() >= 2) r["period_s"] = 2.0 * (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+  char name[96];
+  std::snprintf(name, sizeof name, "plate_under_load/fem_tip_load%g.csv", p.get_real("load"));
+  try {
+    const auto fem = read_reference(name);  // columns t_s, tip_uy_m
+    double peak = -1e300;
+    for (double u : fem.values[1]) peak = std::max(peak, u);
+    r["fem_tip_uy_peak_m"] = peak;
+    if (r.contains("tip_uy_peak_m")) r["tip_uy_peak_relative_error"] = r["tip_uy_peak_m"].get<double>() / peak - 1.0;
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < probes.time.size(); ++k) {
+      if (probes.time[k] > fem.values[0].back()) break;
+      sum += sq(uy[k] - interpolate(fem.values[0], fem.values[1], probes.time[k]));
+      ++n;
+    }
+    if (n > 0) r["tip_uy_rmse_vs_fem_m"] = std::sqrt(sum / n);
+  } catch (const std::exception&) {
+    // No FEM reference for this load: nothing to compare.
+  }
+  return r;
+}
+
+}  // namespace
+
+CaseInfo plate_under_load_case() {
+  return {"plate-under-load", "the clamped plate from rest under a uniform body force upwards (METHOD 6.2, 2D)",
+          declare, build, nullptr, results};
+}
+
+}  // namespace sphfsi
