@@ -12,30 +12,18 @@ import concurrent.futures as cf
 import csv
 import json
 import os
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sphfsi_data import ROOT, read_probes  # noqa: E402
+from sphfsi_data import ROOT, read_probes, run_member  # noqa: E402
 
 ALPHAS = ["1", "0.5", "0.2", "0.1"]
 INTEGRATORS = {"pc": "pc", "bs3": "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3", "dp5": "erk:ARKODE_DORMAND_PRINCE_7_4_5"}
 
 
-def run_member(a, label, integrator, alpha):
-    folder = os.path.join(a.out, f"{label}-alpha{alpha}")
-    record = os.path.join(folder, "run.json")
-    if os.path.exists(record):
-        with open(record) as f:
-            if json.load(f).get("status") == "completed":
-                return folder
-    args = [a.sphfsi, "run", "oscillating-plate", "--out", folder, "--overwrite", "--no-plot", "--quiet",
-            "--threads", "1", "--integrator", integrator, "--set", f"alpha={alpha}", "--set", f"dx={a.dx}",
-            "--set", f"t_end={a.t_end}", "--set", f"frame_interval={a.t_end}"]
-    for s in a.set:
-        args += ["--set", s]
-    subprocess.run(args, check=False)
-    return folder
+def member(a, label, integrator, alpha):
+    sets = [f"alpha={alpha}", f"dx={a.dx}", f"t_end={a.t_end}", f"frame_interval={a.t_end}", *a.set]
+    return run_member(a.sphfsi, "oscillating-plate", os.path.join(a.out, f"{label}-alpha{alpha}"), integrator, sets)
 
 
 def main():
@@ -50,7 +38,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     members = [(label, integ, alpha) for label, integ in INTEGRATORS.items() for alpha in ALPHAS]
     with cf.ThreadPoolExecutor(a.jobs) as pool:
-        folders = list(pool.map(lambda m: run_member(a, *m), members))
+        folders = list(pool.map(lambda m: member(a, *m), members))
 
     import matplotlib
     matplotlib.use("Agg")

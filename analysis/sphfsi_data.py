@@ -39,3 +39,20 @@ def read_reference(relative_path):
     columns = lines[0].split(",")
     data = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
     return columns, data
+
+
+def run_member(sphfsi, case, folder, integrator, sets, threads=1):
+    """Runs one member of a study (`sphfsi run CASE`) into folder, unless its run.json already
+    says completed (studies resume). sets: a list of 'key=value'. Returns the folder."""
+    import subprocess
+    record = os.path.join(folder, "run.json")
+    if os.path.exists(record):
+        with open(record) as f:
+            if json.load(f).get("status") == "completed":
+                return folder
+    args = [sphfsi, "run", case, "--out", folder, "--overwrite", "--no-plot", "--quiet", "--threads", str(threads),
+            "--integrator", integrator]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, check=False)
+    return folder

@@ -16,13 +16,12 @@ import concurrent.futures as cf
 import csv
 import json
 import os
-import subprocess
 import sys
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sphfsi_data import ROOT, read_probes  # noqa: E402
+from sphfsi_data import ROOT, read_probes, run_member  # noqa: E402
 
 TABLES = {"ARKODE_BOGACKI_SHAMPINE_4_2_3": "bs3", "ARKODE_DORMAND_PRINCE_7_4_5": "dp5",
           "ARKODE_VERNER_8_5_6": "verner6"}
@@ -39,22 +38,6 @@ def members(dx):
     return m
 
 
-def run_member(sphfsi, out_dir, name, integrator, sets, dx, t_end):
-    folder = os.path.join(out_dir, name)
-    record = os.path.join(folder, "run.json")
-    if os.path.exists(record):
-        with open(record) as f:
-            if json.load(f).get("status") == "completed":
-                return name
-    args = [sphfsi, "run", "dam-break", "--out", folder, "--overwrite", "--no-plot", "--quiet", "--threads", "1",
-            "--integrator", integrator, "--set", f"dx={dx}", "--set", f"t_end={t_end}",
-            "--set", f"frame_interval={t_end}", "--set", "probe_interval=0.002"]
-    for s in sets:
-        args += ["--set", s]
-    subprocess.run(args, check=False)
-    return name
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "work-precision"))
@@ -66,8 +49,11 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     ms = members(a.dx)
     with cf.ThreadPoolExecutor(a.jobs) as pool:
-        for name in pool.map(lambda m: run_member(a.sphfsi, a.out, *m, a.dx, a.t_end), ms):
-            print("done", name, flush=True)
+        runs = pool.map(lambda m: run_member(a.sphfsi, "dam-break", os.path.join(a.out, m[0]), m[1],
+                                             [f"dx={a.dx}", f"t_end={a.t_end}", f"frame_interval={a.t_end}",
+                                              "probe_interval=0.002", *m[2]]), ms)
+        for folder in runs:
+            print("done", folder, flush=True)
 
     ref = read_probes(os.path.join(a.out, "reference"))
     with open(os.path.join(a.out, "reference", "run.json")) as f:
