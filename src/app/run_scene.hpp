@@ -41,6 +41,16 @@ inline bool due(const std::vector<double>& times, std::size_t& next, double t) {
 }
 nlohmann::json stats_json(const IntegratorStats& s);
 void run_plot_script(const std::string& dir, bool quiet);
+
+/// SIGINT/SIGTERM during a run: the run stops at the next output time, writes run.json with
+/// status `interrupted` and exits with 128 + the signal (130, 143). The handler restores the
+/// default action, so a second signal ends the process at once.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  static int signal();  // 0 while not interrupted
+};
 }  // namespace detail
 
 template <int D> int run_scene(const RunSetup& setup) {
@@ -160,6 +170,7 @@ template <int D> int run_scene(const RunSetup& setup) {
                events.end());
 
   const bool progress = !o.quiet && isatty(STDERR_FILENO);
+  detail::InterruptGuard interrupt_guard;
   std::string status = "completed";
   int exit_code = 0;
   double t = 0.0;
@@ -173,6 +184,11 @@ template <int D> int run_scene(const RunSetup& setup) {
       t = t_event;
       const bool frame = detail::due(frame_times, next_frame, t), probe = detail::due(probe_times, next_probe, t);
       write_outputs(t, probe, frame);
+      if (detail::InterruptGuard::signal() != 0) {
+        status = "interrupted";
+        exit_code = 128 + detail::InterruptGuard::signal();
+        break;
+      }
       if (progress && std::chrono::duration<double>(clock::now() - last_progress).count() > 0.5) {
         last_progress = clock::now();
         const double wall = std::chrono::duration<double>(clock::now() - wall_start).count();
@@ -214,6 +230,10 @@ template <int D> int run_scene(const RunSetup& setup) {
     }
   }
   write_json_atomic(dir + "/run.json", record);
+  if (status == "interrupted") {
+    std::cerr << "sphfsi: interrupted at t = " << t << " s; frames, probes and run.json so far are in " << dir << "\n";
+    return exit_code;
+  }
   if (exit_code != 0) {
     std::cerr << "sphfsi: " << (exit_code == 3 ? "run diverged: " : "") << status.substr(8) << "\n";
     return exit_code;

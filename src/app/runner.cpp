@@ -1,5 +1,6 @@
 #include "src/app/runner.hpp"
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -65,6 +66,25 @@ int run_command(const RunOptions& o) {
 }  // namespace sphfsi
 
 namespace sphfsi::detail {
+
+namespace {
+volatile std::sig_atomic_t received_signal = 0;
+extern "C" void on_interrupt(int sig) {
+  received_signal = sig;
+  std::signal(sig, SIG_DFL);  // a second one ends the process at once
+}
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  received_signal = 0;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+}
+InterruptGuard::~InterruptGuard() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+int InterruptGuard::signal() { return received_signal; }
 
 nlohmann::json stats_json(const IntegratorStats& s) {
   return {{"steps", s.steps},

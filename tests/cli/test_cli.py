@@ -136,6 +136,37 @@ class Divergence(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+class Interrupt(unittest.TestCase):
+    def test_sigint_and_sigterm_stop_cleanly(self):
+        import signal
+        import time
+        for sig, code in [(signal.SIGINT, 130), (signal.SIGTERM, 143)]:
+            with self.subTest(signal=sig):
+                tmp = tempfile.mkdtemp(prefix="sphfsi-cli-")
+                try:
+                    out = os.path.join(tmp, "long")
+                    proc = subprocess.Popen([SPHFSI, "run", "dam-break", "--set", "dx=0.004", "--set", "t_end=5",
+                                             "--no-plot", "--quiet", "--out", out], stderr=subprocess.PIPE, text=True)
+                    deadline = time.time() + 60
+                    while time.time() < deadline and not os.path.exists(os.path.join(out, "frames.xdmf")):
+                        time.sleep(0.05)
+                    time.sleep(0.5)
+                    proc.send_signal(sig)
+                    _, err = proc.communicate(timeout=60)
+                    self.assertEqual(proc.returncode, code, err)
+                    self.assertIn("interrupted", err)
+                    with open(os.path.join(out, "run.json")) as f:
+                        record = json.load(f)
+                    self.assertEqual(record["status"], "interrupted")
+                    self.assertGreater(record["simulated_time_s"], 0.0)
+                    self.assertLess(record["simulated_time_s"], 5.0)
+                    import h5py
+                    with h5py.File(os.path.join(out, "frames.h5"), "r") as f:
+                        self.assertEqual(len(f["frames"]), record["frames"])
+                finally:
+                    shutil.rmtree(tmp, ignore_errors=True)
+
+
 class Output(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
