@@ -12,7 +12,7 @@ namespace sphfsi {
 template <int D> class CellList {
  public:
   CellList(const Vec<D>& domain_min, const Vec<D>& domain_max, Real cell_size)
-      : lo_(domain_min), cell_size_(cell_size), inv_cell_(1.0 / cell_size) {
+      : lo_(domain_min), inv_cell_(1.0 / cell_size) {
     n_cells_ = 1;
     for (int d = 0; d < D; ++d) {
       dims_[d] = std::max<Index>(1, Index(std::ceil((domain_max[d] - domain_min[d]) * inv_cell_)));
@@ -61,9 +61,6 @@ template <int D> class CellList {
     visit_block(k, 0, 0, visit);
   }
 
-  Index cell_of(Index i) const { return cell_of_[i]; }
-  Real cell_size() const { return cell_size_; }
-
  private:
   template <class Visit> void visit_block(const Index* k, int d, Index c, Visit& visit) const {
     // Dimensions are walked from the slowest (last) to the fastest, matching bin().
@@ -81,7 +78,7 @@ template <int D> class CellList {
   }
 
   Vec<D> lo_, hi_;
-  Real cell_size_, inv_cell_;
+  Real inv_cell_;
   Index dims_[D];
   Index n_cells_;
   std::vector<Index> cell_of_, cell_start_, sorted_;
