@@ -29,7 +29,7 @@ class Parameters {
 
   void real(const std::string& name, double value, const std::string& unit,
             const std::string& description, Check check = Check::any);
-  /// "auto" or a number of seconds/metres/...; value < 0 declares the default "auto".
+  /// "auto" or a number; an empty default (std::nullopt) declares the default "auto".
   void real_or_auto(const std::string& name, std::optional<double> value, const std::string& unit,
                     const std::string& description, Check check = Check::positive);
   void integer(const std::string& name, long value, const std::string& description,
