@@ -42,7 +42,7 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
   s.clamp_begin = s.particles.size();
   add_columns(-nc, 0, 1);
   s.n_moving = s.particles.size();
-  s.velocity_scale = 0.01 * s.solid.sound_speed();
+  s.velocity_scale = 0.01 * s.solid.sound_speed();  // error weight: the paper's tip speed, v0L c0
   const Real margin = 0.5 * L + 4 * dx;
   s.domain_min = Vec<2>(-Real(nc) * dx - margin, -L - margin);
   s.domain_max = Vec<2>(L + margin, L + margin);

@@ -19,10 +19,6 @@ Scene<2> build(const Parameters& p) {
   Scene<2> s = build_plate(p, "plate-under-load");
   s.gravity = Vec<2>(0.0, p.get_real("load"));
   if (s.gravity.norm() > 0.0) s.terms.insert(Term::gravity);
-  const Real L = p.get_real("plate_length");
-  // Velocity scale for the error weights: the tip speed of a deflection of the order of the
-  // static one, L^4 load / (8 E I) over a quarter period.
-  s.velocity_scale = std::max(1e-3, std::abs(p.get_real("load")) * 0.05 * L / s.solid.wave_speed() * 10.0);
   return s;
 }
 

@@ -16,8 +16,8 @@
 #include "rhs/free_surface.hpp"
 #include "rhs/gravity.hpp"
 #include "rhs/laminar_viscosity.hpp"
-#include "rhs/pair_loop.hpp"
 #include "rhs/jaumann_stress_rate.hpp"
+#include "rhs/pair_loop.hpp"
 #include "rhs/pressure_force.hpp"
 #include "rhs/semi_implicit_stress.hpp"
 #include "rhs/solid_stress_force.hpp"
@@ -37,8 +37,8 @@ template <int D> struct RateTarget {
   Real* drdt = nullptr;    // D * n_moving
   Real* dvdt = nullptr;    // D * n_moving
   Real* drhodt = nullptr;  // n_total
-  Real* dSdt = nullptr;    // packed stresses of the solid particles
-  StateLayout<D> layout;
+  Real* dSdt = nullptr;    // packed stresses of the solid particles, from solid_begin on
+  Index solid_begin = 0;
   Mat<D>* strain_term = nullptr;  // per solid particle, kept for Eq. 28
   Mat<D>* spin = nullptr;
 };
@@ -57,9 +57,8 @@ template <int D> struct StoreSolidRates {
   const RateTarget<D>* target;
   void operator()(Index i, const ParticleFields<D>& f, const RateAccumulator<D>& acc) const {
     StoreMovingRates<D>{target}(i, f, acc);
-    const auto& L = target->layout;
-    pack_symmetric<D>(acc.dSdt, L.stress(target->dSdt - L.stress_offset(), i));
-    const Index k = i - L.solid_begin;
+    const Index k = i - target->solid_begin;
+    pack_symmetric<D>(acc.dSdt, target->dSdt + sym_components<D> * k);
     target->strain_term[k] = acc.strain_term;
     target->spin[k] = acc.spin;
   }
@@ -103,7 +102,7 @@ template <int D> class SphRhs final : public OdeSystem {
                pressure_.data(), P.mass.data(),      P.kind.data(),
                volume_.data(),   p_over_rho2_.data(), deviatoric_.data(),
                stress_over_rho2_.data(), artificial_stress_.data()};
-    target_.layout = layout_;
+    target_.solid_begin = layout_.solid_begin;
     target_.strain_term = strain_term_.data();
     target_.spin = spin_.data();
     limits_.cfl = scene.options.cfl;
