@@ -10,14 +10,12 @@ namespace sphfsi {
 template <int D> struct ArtificialViscosity {
   Real alpha;
   Real sound_speed;        // [m/s]
-  Real smoothing_length;   // h [m]
 
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                 RateAccumulator<D>& acc) const {
     const Real vr = (f.v[i] - f.v[j]).dot(g.r_ij);
     if (vr >= 0.0) return;
-    const Real h = smoothing_length;
-    const Real mu_ij = h * vr * g.inv_r2_eta2;  // 0.01 h^2 = eta^2
+    const Real mu_ij = g.h_ij * vr * g.inv_r2_eta2;  // 0.01 h^2 = eta^2
     const Real Pi_ij = -2.0 * alpha * sound_speed * mu_ij * g.inv_rho_sum;
     acc.dvdt -= f.m[j] * Pi_ij * g.gradW_ij;
   }

@@ -14,6 +14,7 @@ template <int D> struct ParticleFields {
   const Real* rho;     // densities [kg/m^3]
   const Real* p;       // pressures [Pa]
   const Real* m;       // masses [kg]
+  const Real* h;       // smoothing lengths [m]
   const Kind* kind;
   // Per-particle factors computed once per evaluation, so pair terms divide less.
   const Real* volume;       // m / rho [m^D]
@@ -22,6 +23,7 @@ template <int D> struct ParticleFields {
   const Mat<D>* deviatoric;         // S [Pa]
   const Mat<D>* stress_over_rho2;   // sigma / rho^2 = (S - P I) / rho^2
   const Mat<D>* artificial_stress;  // R (Eq. 29-36), already divided by rho^2
+  const Vec<D>* normal;             // interface normal into the fluid; zero off the interface
 };
 
 /// Geometry of the pair (i, j): r_ij = r_i - r_j, d_ij = |r_ij|, W_ij, gradW_ij = grad_i W(r_ij),
@@ -29,6 +31,7 @@ template <int D> struct ParticleFields {
 template <int D> struct PairGeom {
   Vec<D> r_ij;
   Real d_ij;
+  Real h_ij;         // pair smoothing length [m]
   Real W_ij;
   Vec<D> gradW_ij;
   Real inv_r2_eta2;  // 1 / (|r_ij|^2 + eta^2), eta = 0.1 h (Eq. 19 and 22)
@@ -45,6 +48,7 @@ template <int D> struct RateAccumulator {
   Mat<D> spin = Mat<D>::Zero();               // W [1/s]
   Mat<D> strain_term = Mat<D>::Zero();        // 2 G (D - tr(D)/3 I) [Pa/s]
   Mat<D> dSdt = Mat<D>::Zero();               // [Pa/s]
+  Vec<D> colour_gradient = Vec<D>::Zero();    // grad of the solid's colour function [1/m]
 };
 
 }  // namespace sphfsi

@@ -14,14 +14,38 @@
 
 namespace sphfsi {
 
-template <int D, class Kernel, class Store, class... Terms>
-void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, const Kernel& kernel_in,
+/// One smoothing length for every pair (uniform spacing): the kernel's constants are folded.
+template <class Kernel> struct UniformSmoothing {
+  Kernel kernel;
+  Real pair_h(Index, Index) const { return kernel.h; }
+  void evaluate(Real r, Real, Real& W, Real& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
+};
+
+/// Variable spacing: each particle has its own h, a pair uses the symmetric mean
+/// h_ij = (h_i + h_j) / 2, so W_ij = W_ji and the pair forces stay equal and opposite.
+template <int D, class Kernel> struct PairMeanSmoothing {
+  const Real* h;              // per particle [m]
+  Real unit_normalisation;    // sigma at h = 1
+  explicit PairMeanSmoothing(const Real* smoothing_length)
+      : h(smoothing_length), unit_normalisation(Kernel::normalisation(1.0)) {}
+  Real pair_h(Index i, Index j) const { return 0.5 * (h[i] + h[j]); }
+  void evaluate(Real r, Real h_ij, Real& W, Real& dW_dr) const {
+    const Real inv_h = 1.0 / h_ij;
+    Real sigma = unit_normalisation;
+    for (int d = 0; d < D; ++d) sigma *= inv_h;
+    Real w, dw;
+    Kernel::shape(r * inv_h, w, dw);
+    W = sigma * w;
+    dW_dr = sigma * inv_h * dw;
+  }
+};
+
+template <int D, class Smoothing, class Store, class... Terms>
+void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, const Smoothing& kernel_in,
                   const ParticleFields<D>& f_in, const Store& store, const Terms&... terms) {
   // Local copies: the compiler then knows nothing in the loop writes to them.
-  const Kernel kernel = kernel_in;
+  const Smoothing kernel = kernel_in;
   const ParticleFields<D> f = f_in;
-  const Real support2 = sq(kernel.support());
-  const Real eta2 = sq(0.1 * kernel.h);
   // Dynamic chunks: particles differ in neighbour count (walls far from water have none);
   // each i is computed alone, so the schedule does not change the results.
 #pragma omp parallel for schedule(dynamic, 128)
@@ -33,10 +57,12 @@ void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, cons
       PairGeom<D> g;
       g.r_ij = r_i - f.r[j];
       const Real d2 = g.r_ij.squaredNorm();
-      if (d2 >= support2) continue;
+      g.h_ij = kernel.pair_h(i, j);
+      if (d2 >= 4.0 * sq(g.h_ij)) continue;  // support 2h
       g.d_ij = std::sqrt(d2);
+      const Real eta2 = 0.01 * sq(g.h_ij);
       Real dW_dr;
-      kernel.evaluate(g.d_ij, g.W_ij, dW_dr);
+      kernel.evaluate(g.d_ij, g.h_ij, g.W_ij, dW_dr);
       // One division for three reciprocals: divisions dominate the cost of a pair.
       const Real a = d2 + eta2, b = f.rho[i] + f.rho[j];
       const Real q = 1.0 / (g.d_ij * a * b);
@@ -53,6 +79,22 @@ void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, cons
   }
 }
 
+/// A pair term restricted to neighbours of some kinds (e.g. a solid's strain rate from solid
+/// neighbours only); the mask has bit k set for Kind k.
+template <class Term> struct AmongKinds {
+  Term term;
+  unsigned kinds;
+  template <int D>
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    if (kinds >> unsigned(f.kind[j]) & 1u) term.interact(i, j, g, f, acc);
+  }
+  template <int D> void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const
+    requires requires(const Term& t, const ParticleFields<D>& ff, RateAccumulator<D>& a) { t.finish(i, ff, a); } {
+    term.finish(i, f, acc);
+  }
+};
+constexpr unsigned kind_bit(Kind k) { return 1u << unsigned(k); }
+
 /// One fused sweep over a range of particles with a fixed set of terms, behind a virtual call
 /// so the right-hand side can hold the passes a scene asked for.
 template <int D> struct PairPass {
@@ -60,14 +102,14 @@ template <int D> struct PairPass {
   virtual void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const = 0;
 };
 
-template <int D, class Kernel, class Store, class... Terms>
+template <int D, class Smoothing, class Store, class... Terms>
 struct TermsPass final : PairPass<D> {
   Index begin, end;
-  Kernel kernel;
+  Smoothing kernel;
   Store store;
   std::tuple<Terms...> terms;
 
-  TermsPass(Index b, Index e, Kernel k, Store s, std::tuple<Terms...> t)
+  TermsPass(Index b, Index e, Smoothing k, Store s, std::tuple<Terms...> t)
       : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {}
 
   void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const override {
@@ -78,13 +120,13 @@ struct TermsPass final : PairPass<D> {
 
 /// Builds a pass from required terms plus optional ones: each std::optional that holds a value
 /// joins the pass at compile time (one instantiation per combination).
-template <int D, class Kernel, class Store, class... Chosen>
-std::unique_ptr<PairPass<D>> make_pass(Index b, Index e, const Kernel& k, const Store& s,
+template <int D, class Smoothing, class Store, class... Chosen>
+std::unique_ptr<PairPass<D>> make_pass(Index b, Index e, const Smoothing& k, const Store& s,
                                        std::tuple<Chosen...> chosen) {
-  return std::make_unique<TermsPass<D, Kernel, Store, Chosen...>>(b, e, k, s, std::move(chosen));
+  return std::make_unique<TermsPass<D, Smoothing, Store, Chosen...>>(b, e, k, s, std::move(chosen));
 }
-template <int D, class Kernel, class Store, class... Chosen, class Opt, class... Rest>
-std::unique_ptr<PairPass<D>> make_pass(Index b, Index e, const Kernel& k, const Store& s,
+template <int D, class Smoothing, class Store, class... Chosen, class Opt, class... Rest>
+std::unique_ptr<PairPass<D>> make_pass(Index b, Index e, const Smoothing& k, const Store& s,
                                        std::tuple<Chosen...> chosen, const std::optional<Opt>& opt,
                                        const Rest&... rest) {
   if (opt) return make_pass<D>(b, e, k, s, std::tuple_cat(std::move(chosen), std::tuple<Opt>(*opt)), rest...);

@@ -6,11 +6,15 @@ namespace sphfsi {
 /// Solid momentum from the stress, METHOD.md Eq. 21 (pressure and deviatoric parts):
 ///   dv_i/dt += sum_j m_j (sigma_i / rho_i^2 + sigma_j / rho_j^2) . gradW_ij,  sigma = -P I + S
 /// (the symmetric form; the paper prints the indices swapped). Artificial viscosity and
-/// artificial stress are their own terms.
+/// artificial stress are their own terms. A fluid neighbour is treated with solid properties
+/// (METHOD §4): its stress is its pressure, sigma_j = -P_j I. Walls do not act on the solid.
 template <int D> struct SolidStressForce {
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                 RateAccumulator<D>& acc) const {
-    acc.dvdt.noalias() += f.m[j] * (f.stress_over_rho2[i] + f.stress_over_rho2[j]) * g.gradW_ij;
+    if (f.kind[j] == Kind::solid)
+      acc.dvdt.noalias() += f.m[j] * (f.stress_over_rho2[i] + f.stress_over_rho2[j]) * g.gradW_ij;
+    else if (f.kind[j] == Kind::fluid)
+      acc.dvdt.noalias() += f.m[j] * (f.stress_over_rho2[i] * g.gradW_ij - f.p_over_rho2[j] * g.gradW_ij);
   }
 };
 

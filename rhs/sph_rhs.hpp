@@ -2,6 +2,7 @@
 // The SPH semi-discretisation as an ODE right-hand side, METHOD.md §5a: f(t, y) -> y' over
 // y = (positions, velocities, densities). The scene's list of terms decides which passes exist;
 // each pass is one fused neighbour sweep (pair_loop.hpp).
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -9,12 +10,14 @@
 
 #include "rhs/artificial_stress.hpp"
 #include "rhs/artificial_viscosity.hpp"
+#include "rhs/barrier_force.hpp"
 #include "rhs/continuity.hpp"
 #include "rhs/density_summation.hpp"
 #include "rhs/dummy_walls.hpp"
 #include "rhs/equation_of_state.hpp"
 #include "rhs/free_surface.hpp"
 #include "rhs/gravity.hpp"
+#include "rhs/interface_normal.hpp"
 #include "rhs/laminar_viscosity.hpp"
 #include "rhs/jaumann_stress_rate.hpp"
 #include "rhs/pair_loop.hpp"
@@ -78,6 +81,7 @@ template <int D> class SphRhs final : public OdeSystem {
         layout_{scene.n_moving, scene.particles.size(), scene.solid_begin},
         neighbors_(scene.domain_min, scene.domain_max, 2.0 * scene.options.smoothing_length,
                    scene.options.neighbor_skin),
+        smoothing_length_(std::size_t(scene.particles.size()), scene.options.smoothing_length),
         eos_{scene.fluid.rest_density, scene.fluid.sound_speed},
         solid_eos_{scene.solid.rest_density, scene.has_solid() ? scene.solid.sound_speed() : 0.0},
         free_surface_{scene.options.free_surface_threshold * scene.fluid.rest_density} {
@@ -88,6 +92,21 @@ template <int D> class SphRhs final : public OdeSystem {
       throw std::logic_error("scene particle ranges are inconsistent");
     if (scene.has_solid() && !(scene.solid.rest_density > 0.0))
       throw std::logic_error("scene has solid particles but no solid material (set solid_begin = n_moving for fluid only)");
+    if (scene.variable_spacing()) {
+      if (P.smoothing_length.size() != std::size_t(n)) throw std::logic_error("one smoothing length per particle");
+      smoothing_length_ = P.smoothing_length;
+      neighbors_.use_pair_cutoffs(smoothing_length_);
+    }
+    min_smoothing_length_ = *std::min_element(smoothing_length_.begin(), smoothing_length_.end());
+    if (*std::max_element(smoothing_length_.begin(), smoothing_length_.end()) > scene.options.smoothing_length)
+      throw std::logic_error("SphOptions::smoothing_length must be the largest smoothing length");
+    normal_.assign(std::size_t(n), Vec<D>::Zero());
+    on_interface_.assign(std::size_t(n), 0);
+    for (const auto& chain : scene.interface_chains)
+      for (Index i : chain) {
+        if (i < scene.solid_begin || i >= scene.n_moving) throw std::logic_error("interface particles must be solid");
+        on_interface_[i] = 1;
+      }
     position_ = P.position;
     velocity_.assign(std::size_t(n), Vec<D>::Zero());
     pressure_.assign(std::size_t(n), 0.0);
@@ -98,18 +117,19 @@ template <int D> class SphRhs final : public OdeSystem {
     artificial_stress_.assign(std::size_t(n), Mat<D>::Zero());
     strain_term_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
     spin_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
-    fields_ = {position_.data(), velocity_.data(),   nullptr,
-               pressure_.data(), P.mass.data(),      P.kind.data(),
-               volume_.data(),   p_over_rho2_.data(), deviatoric_.data(),
-               stress_over_rho2_.data(), artificial_stress_.data()};
+    fields_ = {position_.data(),         velocity_.data(),          nullptr,
+               pressure_.data(),         P.mass.data(),             smoothing_length_.data(),
+               P.kind.data(),            volume_.data(),            p_over_rho2_.data(),
+               deviatoric_.data(),       stress_over_rho2_.data(),  artificial_stress_.data(),
+               normal_.data()};
     target_.solid_begin = layout_.solid_begin;
     target_.strain_term = strain_term_.data();
     target_.spin = spin_.data();
     limits_.cfl = scene.options.cfl;
     if (scene.options.kernel == KernelKind::wendland_c2)
-      build_passes(WendlandC2<D>(scene.options.smoothing_length));
+      choose_smoothing<WendlandC2<D>>();
     else
-      build_passes(CubicSpline<D>(scene.options.smoothing_length));
+      choose_smoothing<CubicSpline<D>>();
   }
 
   std::size_t size() const override { return layout_.size(); }
@@ -159,6 +179,7 @@ template <int D> class SphRhs final : public OdeSystem {
   const std::vector<Vec<D>>& positions() const { return position_; }
   const std::vector<Vec<D>>& velocities() const { return velocity_; }
   const std::vector<Real>& pressures() const { return pressure_; }
+  const std::vector<Vec<D>>& normals() const { return normal_; }
 
   void rhs(Real, const Real* y, Real* ydot) override {
     const auto start = std::chrono::steady_clock::now();
@@ -168,6 +189,7 @@ template <int D> class SphRhs final : public OdeSystem {
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
     target_.dSdt = ydot + layout_.stress_offset();
+    update_normals();
     for (const auto& pass : passes_) pass->run(neighbors_, fields_);
     hold_clamped(ydot);
     check_rates(ydot);
@@ -183,7 +205,7 @@ template <int D> class SphRhs final : public OdeSystem {
     const Real c = std::max(scene_.has_fluid() ? scene_.fluid.sound_speed : 0.0,
                             scene_.has_solid() ? scene_.solid.wave_speed() : 0.0);
     const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
-    return limits_.max_step(scene_.options.smoothing_length, c, v_max, a_max_, nu);
+    return limits_.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
   }
 
   void component_scales(Real* scale) const override {
@@ -229,34 +251,73 @@ template <int D> class SphRhs final : public OdeSystem {
   std::size_t neighbor_pairs() const { return neighbors_.total_pairs(); }
 
  private:
-  template <class Kernel> void build_passes(const Kernel& kernel) {
+  template <class Kernel> void choose_smoothing() {
+    if (scene_.variable_spacing())
+      build_passes<Kernel>(PairMeanSmoothing<D, Kernel>(smoothing_length_.data()));
+    else
+      build_passes<Kernel>(UniformSmoothing<Kernel>{Kernel(scene_.options.smoothing_length)});
+  }
+
+  template <class Kernel, class Smoothing> void build_passes(const Smoothing& kernel) {
     const auto& s = scene_;
-    const Real h = s.options.smoothing_length;
     const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
     auto when = [&](Term t, auto term) { return s.has(t) ? std::optional(term) : std::nullopt; };
+    const Real inv_barrier_step = s.has(Term::barrier_force) ? 1.0 / s.solid_options.barrier_step : 0.0;
+    if (s.has(Term::barrier_force) && !(s.solid_options.barrier_step > 0.0))
+      throw std::logic_error("the barrier force needs a characteristic step");
     if (s.has_fluid()) passes_.push_back(make_pass<D>(
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when(Term::continuity, Continuity<D>{}),
         when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
-        when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, h}),
+        when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed}),
         when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
+        when(Term::barrier_force, BarrierOnFluid<D>{inv_barrier_step}),
         when(Term::gravity, Gravity<D>{s.gravity})));
     if (M > F) {
-      const Real W_l0 = kernel.value(s.spacing);
+      // The solid's strain rate, density and artificial stress come from the solid alone (a
+      // fluid slipping past must not shear it, and walls are not part of it); the fluid acts on
+      // it through its pressure and the barrier force (METHOD §4).
+      const unsigned solid = kind_bit(Kind::solid), solid_or_fluid = solid | kind_bit(Kind::fluid);
+      const Real l0 = s.solid_options.particle_spacing > 0.0 ? s.solid_options.particle_spacing : s.spacing;
+      const Real W_l0 = Kernel(s.smoothing_length_of(F)).value(l0);
       passes_.push_back(make_pass<D>(
           F, M, kernel, StoreSolidRates<D>{&target_},
-          std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
-          when(Term::continuity, Continuity<D>{}),
-          when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
-          when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.solid.sound_speed(), h}),
+          std::tuple<SolidStressForce<D>, AmongKinds<VelocityGradient<D>>, JaumannStressRate<D>>{
+              {}, {{}, solid}, {s.solid.shear_modulus}},
+          when(Term::continuity, AmongKinds<Continuity<D>>{{}, solid}),
+          when(Term::artificial_stress,
+               AmongKinds<ArtificialStress<D>>{{1.0 / W_l0, s.solid_options.artificial_stress_n}, solid}),
+          when(Term::artificial_viscosity,
+               AmongKinds<ArtificialViscosity<D>>{{s.options.alpha, s.solid.sound_speed()}, solid_or_fluid}),
           when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}),
+          when(Term::barrier_force, BarrierReaction<D>{inv_barrier_step}),
           when(Term::gravity, Gravity<D>{s.gravity})));
+      if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)
+        normal_pass_ = make_pass<D>(F, M, kernel, StoreColourNormal<D>{&on_interface_, normal_.data()},
+                                    std::tuple<ColourGradient<D>>{});
     }
     if (N > M) passes_.push_back(make_pass<D>(M, N, kernel, StoreDensityRate<D>{&target_},
                                               std::tuple<Continuity<D>>{}));
-    if (s.has(Term::density_summation))
+    if (s.has(Term::density_summation)) {
+      Real unit_self_weight, unused;
+      Kernel(1.0).evaluate(0.0, unit_self_weight, unused);
+      const Real solid_mass_factor = s.has_solid() ? s.fluid.rest_density / s.solid.rest_density : 1.0;
       summation_pass_ = make_pass<D>(0, F, kernel, StoreDensityRate<D>{&target_},
-                                     std::tuple<DensitySummation<D>>{{kernel.value(0.0)}});
+                                     std::tuple<DensitySummation<D>>{{unit_self_weight, solid_mass_factor}});
+    }
+  }
+
+  /// Interface normals from the current positions: Eq. 39-40 along the interface chains, or the
+  /// colour gradient.
+  void update_normals() {
+    if (!scene_.has(Term::barrier_force)) return;
+    if (normal_pass_) {
+      normal_pass_->run(neighbors_, fields_);
+    } else if constexpr (D == 2) {
+      ordered_normals(scene_.interface_chains, position_.data(), normal_.data());
+    } else {
+      throw std::logic_error("ordered interface normals (Eq. 39-40) are 2D; use the colour normals in 3D");
+    }
   }
 
   void compute_pressure(const Real* rho) {
@@ -306,6 +367,10 @@ template <int D> class SphRhs final : public OdeSystem {
   const Scene<D>& scene_;
   StateLayout<D> layout_;
   NeighborList<D> neighbors_;
+  std::vector<Real> smoothing_length_;  // per particle
+  Real min_smoothing_length_ = 0.0;
+  std::vector<Vec<D>> normal_;          // interface normals (zero elsewhere)
+  std::vector<char> on_interface_;
   EquationOfState eos_, solid_eos_;
   FreeSurface free_surface_;
   StepLimits limits_;
@@ -316,7 +381,7 @@ template <int D> class SphRhs final : public OdeSystem {
   ParticleFields<D> fields_;
   RateTarget<D> target_;
   std::vector<std::unique_ptr<PairPass<D>>> passes_;
-  std::unique_ptr<PairPass<D>> summation_pass_;
+  std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_;
   Real a_max_ = 0.0;
   long evaluations_ = 0;
   double seconds_ = 0.0;

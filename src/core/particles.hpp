@@ -20,6 +20,9 @@ template <int D> struct ParticleSet {
   /// Dummy walls (METHOD §3): the particle whose pressure this one carries; itself for the
   /// layer on the wall and for fluid.
   std::vector<Index> pressure_source;
+  /// Per-particle smoothing length h [m], for scenes of variable spacing; empty when every
+  /// particle has the scene's h.
+  std::vector<Real> smoothing_length;
 
   Index size() const { return static_cast<Index>(position.size()); }
 

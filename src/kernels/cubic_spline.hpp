@@ -20,34 +20,38 @@ template <int D> struct CubicSpline {
     if constexpr (D == 2) return 10.0 / (7.0 * std::numbers::pi * h * h);
     if constexpr (D == 3) return 1.0 / (std::numbers::pi * h * h * h);
   }
-  Real support() const { return 2.0 * h; }
-
-  Real value(Real r) const {
-    const Real R = r * inv_h;
-    if (R < 1.0) return sigma * (1.0 - 1.5 * R * R + 0.75 * R * R * R);
-    if (R < 2.0) return 0.25 * sigma * (2.0 - R) * (2.0 - R) * (2.0 - R);
-    return 0.0;
-  }
-  /// W and dW/dr together (one pass over the branches), for the pair loop.
-  void evaluate(Real r, Real& W, Real& dW_dr) const {
-    const Real R = r * inv_h;
+  /// The kernel's shape w(R) and dw/dR, without the normalisation.
+  static void shape(Real R, Real& w, Real& dw_dR) {
     if (R < 1.0) {
-      W = sigma * (1.0 - 1.5 * R * R + 0.75 * R * R * R);
-      dW_dr = sigma * inv_h * (-3.0 * R + 2.25 * R * R);
+      w = 1.0 - 1.5 * R * R + 0.75 * R * R * R;
+      dw_dR = -3.0 * R + 2.25 * R * R;
     } else if (R < 2.0) {
       const Real q = 2.0 - R;
-      W = 0.25 * sigma * q * q * q;
-      dW_dr = -0.75 * sigma * inv_h * q * q;
+      w = 0.25 * q * q * q;
+      dw_dR = -0.75 * q * q;
     } else {
-      W = dW_dr = 0.0;
+      w = dw_dR = 0.0;
     }
+  }
+  Real support() const { return 2.0 * h; }
+
+  /// W and dW/dr together (one pass over the branches), for the pair loop.
+  void evaluate(Real r, Real& W, Real& dW_dr) const {
+    Real w, dw;
+    shape(r * inv_h, w, dw);
+    W = sigma * w;
+    dW_dr = sigma * inv_h * dw;
+  }
+  Real value(Real r) const {
+    Real W, dW;
+    evaluate(r, W, dW);
+    return W;
   }
   /// dW/dr [1/m^(D+1)].
   Real derivative(Real r) const {
-    const Real R = r * inv_h;
-    if (R < 1.0) return sigma * inv_h * (-3.0 * R + 2.25 * R * R);
-    if (R < 2.0) return -0.75 * sigma * inv_h * (2.0 - R) * (2.0 - R);
-    return 0.0;
+    Real W, dW;
+    evaluate(r, W, dW);
+    return dW;
   }
 };
 

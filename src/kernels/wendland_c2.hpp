@@ -20,30 +20,34 @@ template <int D> struct WendlandC2 {
     if constexpr (D == 2) return 7.0 / (4.0 * std::numbers::pi * h * h);
     if constexpr (D == 3) return 21.0 / (16.0 * std::numbers::pi * h * h * h);
   }
-  Real support() const { return 2.0 * h; }
-
-  Real value(Real r) const {
-    const Real R = r * inv_h;
-    if (R >= 2.0) return 0.0;
-    const Real a = 1.0 - 0.5 * R;
-    return sigma * a * a * a * a * (2.0 * R + 1.0);
-  }
-  void evaluate(Real r, Real& W, Real& dW_dr) const {
-    const Real R = r * inv_h;
+  /// The kernel's shape w(R) and dw/dR, without the normalisation.
+  static void shape(Real R, Real& w, Real& dw_dR) {
     if (R >= 2.0) {
-      W = dW_dr = 0.0;
+      w = dw_dR = 0.0;
       return;
     }
     const Real a = 1.0 - 0.5 * R;
     const Real a3 = a * a * a;
-    W = sigma * a3 * a * (2.0 * R + 1.0);
-    dW_dr = -5.0 * sigma * inv_h * R * a3;
+    w = a3 * a * (2.0 * R + 1.0);
+    dw_dR = -5.0 * R * a3;
+  }
+  Real support() const { return 2.0 * h; }
+
+  void evaluate(Real r, Real& W, Real& dW_dr) const {
+    Real w, dw;
+    shape(r * inv_h, w, dw);
+    W = sigma * w;
+    dW_dr = sigma * inv_h * dw;
+  }
+  Real value(Real r) const {
+    Real W, dW;
+    evaluate(r, W, dW);
+    return W;
   }
   Real derivative(Real r) const {
-    const Real R = r * inv_h;
-    if (R >= 2.0) return 0.0;
-    const Real a = 1.0 - 0.5 * R;
-    return -5.0 * sigma * inv_h * R * a * a * a;
+    Real W, dW;
+    evaluate(r, W, dW);
+    return dW;
   }
 };
 

@@ -5,6 +5,8 @@
 // Each particle's neighbours are sorted by index: the sums over a list are then the same
 // whenever the list was rebuilt (pairs beyond the cutoff are skipped by the pair loop).
 // Pairs of two fixed particles (wall-wall) are left out: nothing acts between them.
+// With variable spacing a pair is listed within its own support h_i + h_j (+ skin), not the
+// largest one, so the fine particles do not carry the coarse ones' neighbour counts.
 #include <algorithm>
 #include <vector>
 
@@ -17,6 +19,10 @@ template <int D> class NeighborList {
   NeighborList(const Vec<D>& domain_min, const Vec<D>& domain_max, Real cutoff, Real skin)
       : cells_(domain_min, domain_max, cutoff + skin), cutoff_(cutoff), skin_(skin) {}
 
+  /// Per-particle smoothing lengths: pairs are kept within h_i + h_j + skin (the cutoff given
+  /// to the constructor must be at least twice the largest h). The vector must outlive the list.
+  void use_pair_cutoffs(const std::vector<Real>& smoothing_length) { smoothing_length_ = &smoothing_length; }
+
   /// Rebuilds the list when needed; returns true if it did. Particles [0, n_moving) move.
   bool update(const std::vector<Vec<D>>& r, Index n_moving) {
     if (!needs_rebuild(r, n_moving)) return false;
@@ -28,11 +34,13 @@ template <int D> class NeighborList {
     const Index n = Index(r.size());
     cells_.bin(r);
     const Real rc2 = sq(cutoff_ + skin_);
+    const Real* h = smoothing_length_ ? smoothing_length_->data() : nullptr;
     start_.assign(std::size_t(n) + 1, 0);
     auto for_each_pair = [&](Index i, auto&& emit) {
       cells_.for_each_near(r[i], [&](Index j) {
         if (j == i || (i >= n_moving && j >= n_moving)) return;
-        if ((r[i] - r[j]).squaredNorm() < rc2) emit(j);
+        const Real d2 = (r[i] - r[j]).squaredNorm();
+        if (h ? d2 < sq(h[i] + h[j] + skin_) : d2 < rc2) emit(j);
       });
     };
 #pragma omp parallel for schedule(static)
@@ -76,6 +84,7 @@ template <int D> class NeighborList {
 
   CellList<D> cells_;
   Real cutoff_, skin_;
+  const std::vector<Real>* smoothing_length_ = nullptr;
   std::vector<Index> start_, neighbors_;
   std::vector<Vec<D>> built_at_;
   long builds_ = 0;

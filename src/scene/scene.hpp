@@ -27,6 +27,7 @@ enum class Term {
   jaumann_stress_rate,   // Eq. 6 (solid)
   solid_stress_force,    // Eq. 21 (solid)
   artificial_stress,     // Eq. 29-36 (solid, Gray et al. 2001)
+  barrier_force,         // Eq. 37-38 (fluid-solid interface)
 };
 inline const char* term_name(Term t) {
   switch (t) {
@@ -43,6 +44,7 @@ inline const char* term_name(Term t) {
     case Term::jaumann_stress_rate: return "jaumann_stress_rate";
     case Term::solid_stress_force: return "solid_stress_force";
     case Term::artificial_stress: return "artificial_stress";
+    case Term::barrier_force: return "barrier_force";
   }
   return "?";
 }
@@ -66,15 +68,22 @@ struct SolidMaterial {
   Real wave_speed() const { return std::sqrt((bulk_modulus + 4.0 / 3.0 * shear_modulus) / rest_density); }
 };
 
+enum class InterfaceNormals { ordered, colour };
+
 struct SolidOptions {
   Real artificial_stress_e = 0.3;   // Eq. 29-36
   Real artificial_stress_n = 4.0;   // exponent of f_ab = W(r_ab) / W(l0)
+  Real particle_spacing = 0.0;      // l0 of f_ab; 0: the scene's spacing
   bool semi_implicit_stress = true; // Eq. 28 in the predictor-corrector
+  // Fluid-solid coupling (METHOD §4):
+  Real barrier_step = 0.0;          // dt_b of the barrier force (Eq. 37) [s]
+  InterfaceNormals normals = InterfaceNormals::ordered;  // Eq. 39-40, or the colour gradient
 };
 
 struct SphOptions {
   KernelKind kernel = KernelKind::cubic_spline;
-  Real smoothing_length = 0.0;          // h [m]
+  Real smoothing_length = 0.0;          // h [m]; with variable spacing the largest
+                                        // (ParticleSet::smoothing_length holds each one's)
   Real alpha = 0.0;                     // artificial viscosity (Eq. 22)
   Real xsph_epsilon = 0.5;              // Eq. 41
   Real free_surface_threshold = 0.93;   // rho < threshold * rho0  =>  P = 0
@@ -110,8 +119,15 @@ template <int D> struct Scene {
   Real velocity_scale = 1.0;        // scale of velocity errors, e.g. sqrt(g H) [m/s]
   Real stress_scale = 1.0;          // scale of stress errors, e.g. G [Pa]
   std::vector<Probe<D>> probes;
+  /// The solid's wetted surface: chains of solid particles ordered along it, walked with the
+  /// solid on the right (Eq. 39-40). They carry the barrier force (Eq. 37).
+  std::vector<std::vector<Index>> interface_chains;
 
   bool has(Term t) const { return terms.count(t) > 0; }
+  bool variable_spacing() const { return !particles.smoothing_length.empty(); }
+  Real smoothing_length_of(Index i) const {
+    return variable_spacing() ? particles.smoothing_length[i] : options.smoothing_length;
+  }
   bool has_fluid() const { return solid_begin > 0; }
   bool has_solid() const { return n_moving > solid_begin; }
 };

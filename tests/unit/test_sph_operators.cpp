@@ -40,7 +40,7 @@ template <int D> double linear_gradient_error(double h_factor) {
   f.kind = P.kind.data();
   Vec<D> a;
   for (int d = 0; d < D; ++d) a[d] = 1.0 + 0.5 * d;
-  gather_pairs<D>(0, n, list, kernel, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});
+  gather_pairs<D>(0, n, list, UniformSmoothing<CubicSpline<D>>{kernel}, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});
   // Interior particles: full support inside the block.
   int checked = 0;
   double worst = 0.0;
@@ -62,8 +62,9 @@ template <int D> void linear_gradient_test() {
   CHECK(linear_gradient_error<D>(2.0) < 1e-3);
 }
 
-/// A cloud of fluid particles with random velocities and densities, no walls, no gravity.
-template <int D> Scene<D> random_fluid_scene(unsigned seed, bool with_terms) {
+/// A cloud of fluid particles with random velocities and densities, no walls, no gravity;
+/// optionally each with its own smoothing length (variable spacing).
+template <int D> Scene<D> random_fluid_scene(unsigned seed, bool with_terms, bool variable_h = false) {
   Scene<D> s;
   s.case_name = "test";
   s.bodies = {"water"};
@@ -83,6 +84,10 @@ template <int D> Scene<D> random_fluid_scene(unsigned seed, bool with_terms) {
     for (int d = 0; d < D; ++d) x[d] += 0.3 * dx * u(gen);
   for (auto& v : s.particles.velocity)
     for (int d = 0; d < D; ++d) v[d] = u(gen);
+  if (variable_h) {
+    for (Index i = 0; i < s.particles.size(); ++i) s.particles.smoothing_length.push_back((1.1 + 0.4 * (u(gen) + 0.3) / 0.6) * dx);
+    s.options.smoothing_length = *std::max_element(s.particles.smoothing_length.begin(), s.particles.smoothing_length.end());
+  }
   s.n_moving = s.solid_begin = s.clamp_begin = s.particles.size();  // all fluid
   s.domain_min = Vec<D>::Constant(-dx);
   s.domain_max = Vec<D>::Constant(10 * dx);
@@ -90,8 +95,8 @@ template <int D> Scene<D> random_fluid_scene(unsigned seed, bool with_terms) {
 }
 
 template <int D> void momentum_test() {
-  for (bool with_terms : {false, true}) {
-    const Scene<D> s = random_fluid_scene<D>(3, with_terms);
+  for (int variant = 0; variant < 3; ++variant) {
+    const Scene<D> s = random_fluid_scene<D>(3, variant > 0, variant == 2);
     SphRhs<D> rhs(s);
     std::vector<Real> y(rhs.size()), ydot(rhs.size());
     rhs.initial_state(y.data());
@@ -114,8 +119,8 @@ template <int D> void momentum_test() {
 TEST_CASE("SPH gradient of a linear field is exact in the interior (2D)", "[sph]") { linear_gradient_test<2>(); }
 TEST_CASE("SPH gradient of a linear field is exact in the interior (3D)", "[sph]") { linear_gradient_test<3>(); }
 
-TEST_CASE("pair forces conserve linear momentum (2D)", "[sph]") { momentum_test<2>(); }
-TEST_CASE("pair forces conserve linear momentum (3D)", "[sph]") { momentum_test<3>(); }
+TEST_CASE("pair forces conserve linear momentum (2D), also with variable smoothing lengths", "[sph]") { momentum_test<2>(); }
+TEST_CASE("pair forces conserve linear momentum (3D), also with variable smoothing lengths", "[sph]") { momentum_test<3>(); }
 
 TEST_CASE("a uniform translation leaves the density unchanged", "[sph]") {
   Scene<2> s = random_fluid_scene<2>(5, true);

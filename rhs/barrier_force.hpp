@@ -1,0 +1,40 @@
+#pragma once
+// Barrier force between fluid and the solid's interface particles, METHOD.md §4, Eq. 37-38.
+// Per unit mass on fluid particle a, from interface solid particle b with normal n_b:
+//   f_a = (1/3) (-(v_ab . n_b) / dt_b) ((1 - R/4) / (R/4)) n_b   when v_ab . n_b < 0, else 0,
+//   R = |r_ab| / h, 0 < R < 2,
+// and m_b f_b = -m_a f_a on b (Newton's third law). dt_b is the scene's fixed characteristic
+// step (METHOD §5a), so the right-hand side stays a function of (t, y).
+#include "rhs/pair_geometry.hpp"
+
+namespace sphfsi {
+
+/// Eq. 37-38: the acceleration of fluid particle a; zero when separating or outside 0 < R < 2.
+template <int D>
+Vec<D> barrier_acceleration(const Vec<D>& v_ab, const Vec<D>& n_b, Real distance, Real h, Real inv_dt) {
+  const Real approach = v_ab.dot(n_b);
+  const Real R = distance / h;
+  if (!(approach < 0.0) || !(R > 0.0 && R < 2.0)) return Vec<D>::Zero();
+  return (-approach * inv_dt / 3.0) * ((1.0 - 0.25 * R) / (0.25 * R)) * n_b;
+}
+
+/// On fluid particle i from each interface solid neighbour j (normal non-zero).
+template <int D> struct BarrierOnFluid {
+  Real inv_dt;  // 1 / dt_b [1/s]
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    if (f.kind[j] != Kind::solid || f.normal[j].isZero()) return;
+    acc.dvdt += barrier_acceleration<D>(f.v[i] - f.v[j], f.normal[j], g.d_ij, g.h_ij, inv_dt);
+  }
+};
+
+/// The reaction on interface solid particle i from each fluid neighbour j: the same pair force
+/// with the opposite sign, per unit mass of i.
+template <int D> struct BarrierReaction {
+  Real inv_dt;
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    if (f.kind[j] != Kind::fluid || f.normal[i].isZero()) return;
+    acc.dvdt -= (f.m[j] / f.m[i]) * barrier_acceleration<D>(f.v[j] - f.v[i], f.normal[i], g.d_ij, g.h_ij, inv_dt);
+  }
+};
+
+}  // namespace sphfsi
