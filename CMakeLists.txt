@@ -48,6 +48,7 @@ add_library(sphfsi_lib STATIC
   cases/plate.cpp
   cases/oscillating_plate.cpp
   cases/plate_under_load.cpp
+  cases/elastic_gate.cpp
   src/app/runner.cpp
   src/app/runner_2d.cpp
   src/app/runner_3d.cpp

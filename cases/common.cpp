@@ -1,5 +1,8 @@
 #include "cases/common.hpp"
 
+#include "src/kernels/cubic_spline.hpp"
+#include "src/neighbors/cell_list.hpp"
+
 
 namespace sphfsi {
 
@@ -82,12 +85,54 @@ template <int D> Real fluid_volume(const ProbeContext<D>& c) {
   return v;
 }
 
+template <int D> std::function<Real(const ProbeContext<D>&)> water_level_probe(Real x_probe, Real width) {
+  return [x_probe, width](const ProbeContext<D>& c) {
+    Real level = 0.0;
+    for (Index i = 0; i < c.scene.n_moving; ++i)
+      if (c.scene.particles.kind[i] == Kind::fluid && std::abs(c.position[i][0] - x_probe) <= width)
+        level = std::max(level, c.position[i][up_axis<D>]);
+    return level;
+  };
+}
+
+template <int D> std::function<Real(const ProbeContext<D>&)> discharge_probe(Real x_probe, Real width) {
+  return [x_probe, width](const ProbeContext<D>& c) {
+    Real q = 0.0;
+    for (Index i = 0; i < c.scene.n_moving; ++i)
+      if (c.scene.particles.kind[i] == Kind::fluid && std::abs(c.position[i][0] - x_probe) < width)
+        q += c.velocity[i][0] * c.scene.particles.mass[i] / c.density[i];
+    return q / (2.0 * width);
+  };
+}
+
+template <int D> Real penetrations(const ProbeContext<D>& c) {
+  const Scene<D>& s = c.scene;
+  if (!s.has_solid() || !s.has_fluid()) return 0.0;
+  const CubicSpline<D> kernel(s.smoothing_length_of(s.solid_begin));
+  std::vector<Vec<D>> solid(c.position.begin() + s.solid_begin, c.position.begin() + s.n_moving);
+  CellList<D> cells(s.domain_min, s.domain_max, kernel.support());
+  cells.bin(solid);
+  Index inside = 0;
+  for (Index i = 0; i < s.solid_begin; ++i) {
+    Real colour = 0.0;
+    cells.for_each_near(c.position[i], [&](Index k) {
+      const Index j = s.solid_begin + k;
+      colour += s.particles.mass[j] / c.density[j] * kernel.value((c.position[i] - c.position[j]).norm());
+    });
+    if (colour > 0.5) ++inside;
+  }
+  return Real(inside);
+}
+
 #define SPHFSI_INSTANTIATE(D)                                                                   \
   template void setup_sph<D>(Scene<D>&, const Parameters&);                                    \
   template void setup_fluid<D>(Scene<D>&, const Parameters&, Real);                            \
   template Real initial_density<D>(const Scene<D>&, const Parameters&, const Vec<D>&, Real);   \
   template Real max_fluid_coordinate<D>(const ProbeContext<D>&, int);                          \
-  template Real fluid_volume<D>(const ProbeContext<D>&);
+  template Real fluid_volume<D>(const ProbeContext<D>&);                                       \
+  template std::function<Real(const ProbeContext<D>&)> water_level_probe<D>(Real, Real);      \
+  template std::function<Real(const ProbeContext<D>&)> discharge_probe<D>(Real, Real);       \
+  template Real penetrations<D>(const ProbeContext<D>&);
 SPHFSI_INSTANTIATE(2)
 SPHFSI_INSTANTIATE(3)
 #undef SPHFSI_INSTANTIATE

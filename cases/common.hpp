@@ -29,5 +29,14 @@ template <int D> Real initial_density(const Scene<D>& s, const Parameters& p, co
 /// Probe helpers over the fluid particles.
 template <int D> Real max_fluid_coordinate(const ProbeContext<D>& c, int axis);
 template <int D> Real fluid_volume(const ProbeContext<D>& c);
+/// The highest fluid particle within `width` of x = x_probe [m].
+template <int D> std::function<Real(const ProbeContext<D>&)> water_level_probe(Real x_probe, Real width);
+/// Volume flux per unit width in +x through the section x = x_probe: the flux of the fluid in a
+/// slab 2 width wide around it, q = sum u_i V_i / (2 width) [m^2/s].
+template <int D> std::function<Real(const ProbeContext<D>&)> discharge_probe(Real x_probe, Real width);
+/// Fluid particles inside the solid: where the solid's colour function
+/// c(x) = sum_solid V_j W(x - x_j) exceeds 1/2, i.e. behind the solid's surface (c = 1 inside,
+/// 1/2 on a flat surface).
+template <int D> Real penetrations(const ProbeContext<D>& c);
 
 }  // namespace sphfsi

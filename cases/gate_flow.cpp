@@ -52,21 +52,8 @@ Scene<2> build(const Parameters& p) {
   s.domain_max = Vec<2>(floor_length + margin, std::max(wall, top) + 2.0 * depth);
 
   const Real x_level = p.get_real("level_probe_x"), x_gap = x_gate + 0.5 * thickness;
-  s.probes.push_back({"water_level_m", [x_level, dx](const ProbeContext<2>& c) {
-                        Real level = 0.0;
-                        for (Index i = 0; i < c.scene.n_moving; ++i)
-                          if (std::abs(c.position[i][0] - x_level) <= dx) level = std::max(level, c.position[i][1]);
-                        return level;
-                      }});
-  // Discharge per unit width through the section under the gate: the volume flux of the fluid
-  // in a slab two spacings wide around it, q = sum u_i V_i / (2 dx).
-  s.probes.push_back({"discharge_m2ps", [x_gap, dx](const ProbeContext<2>& c) {
-                        Real q = 0.0;
-                        for (Index i = 0; i < c.scene.n_moving; ++i)
-                          if (std::abs(c.position[i][0] - x_gap) < dx)
-                            q += c.velocity[i][0] * c.scene.particles.mass[i] / c.density[i];
-                        return q / (2.0 * dx);
-                      }});
+  s.probes.push_back({"water_level_m", water_level_probe<2>(x_level, dx)});
+  s.probes.push_back({"discharge_m2ps", discharge_probe<2>(x_gap, dx)});
   s.probes.push_back({"surge_front_m", [](const ProbeContext<2>& c) { return max_fluid_coordinate(c, 0); }});
   s.probes.push_back({"water_volume_m2", [](const ProbeContext<2>& c) { return fluid_volume(c); }});
   s.probes.push_back({"upstream_volume_m2", [x_gate](const ProbeContext<2>& c) {

@@ -4,19 +4,22 @@
 namespace sphfsi {
 
 /// Monaghan artificial viscosity, METHOD.md Eq. 22.
-///   Pi_ij = -alpha c mu_ij / rho_bar_ij  when v_ij . r_ij < 0, else 0,
-///   mu_ij = h (v_ij . r_ij) / (|r_ij|^2 + 0.01 h^2),   dv_i/dt -= sum_j m_j Pi_ij gradW_ij.
-/// c is the sound speed of the phase being solved (the pair mean within one phase).
+///   Pi_ij = -alpha c_bar mu_ij / rho_bar_ij  when v_ij . r_ij < 0, else 0,
+///   mu_ij = h (v_ij . r_ij) / (|r_ij|^2 + 0.01 h^2),   dv_i/dt -= sum_j m_j Pi_ij gradW_ij,
+/// c_bar and rho_bar the pair means. Solid particles have the solid's sound speed, fluid and
+/// walls the fluid's, so a fluid-solid pair has the same Pi_ij seen from either side.
 template <int D> struct ArtificialViscosity {
   Real alpha;
-  Real sound_speed;        // [m/s]
-
+  Real fluid_sound_speed;  // [m/s]
+  Real solid_sound_speed;  // [m/s]
+  Real sound_speed(Kind k) const { return k == Kind::solid ? solid_sound_speed : fluid_sound_speed; }
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                 RateAccumulator<D>& acc) const {
     const Real vr = (f.v[i] - f.v[j]).dot(g.r_ij);
     if (vr >= 0.0) return;
     const Real mu_ij = g.h_ij * vr * g.inv_r2_eta2;  // 0.01 h^2 = eta^2
-    const Real Pi_ij = -2.0 * alpha * sound_speed * mu_ij * g.inv_rho_sum;
+    const Real c_sum = sound_speed(f.kind[i]) + sound_speed(f.kind[j]);
+    const Real Pi_ij = -alpha * c_sum * mu_ij * g.inv_rho_sum;  // c_bar / rho_bar = c_sum / rho_sum
     acc.dvdt -= f.m[j] * Pi_ij * g.gradW_ij;
   }
 };

@@ -14,7 +14,7 @@ template <int D> struct SolidStressForce {
     if (f.kind[j] == Kind::solid)
       acc.dvdt.noalias() += f.m[j] * (f.stress_over_rho2[i] + f.stress_over_rho2[j]) * g.gradW_ij;
     else if (f.kind[j] == Kind::fluid)
-      acc.dvdt.noalias() += f.m[j] * (f.stress_over_rho2[i] * g.gradW_ij - f.p_over_rho2[j] * g.gradW_ij);
+      acc.dvdt.noalias() -= f.m[j] * (f.p_over_rho2[i] + f.p_over_rho2[j]) * g.gradW_ij;
   }
 };
 

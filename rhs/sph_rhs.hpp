@@ -265,18 +265,19 @@ template <int D> class SphRhs final : public OdeSystem {
     const Real inv_barrier_step = s.has(Term::barrier_force) ? 1.0 / s.solid_options.barrier_step : 0.0;
     if (s.has(Term::barrier_force) && !(s.solid_options.barrier_step > 0.0))
       throw std::logic_error("the barrier force needs a characteristic step");
+    const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
     if (s.has_fluid()) passes_.push_back(make_pass<D>(
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when(Term::continuity, Continuity<D>{}),
         when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
-        when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed}),
+        when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c}),
         when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
         when(Term::barrier_force, BarrierOnFluid<D>{inv_barrier_step}),
         when(Term::gravity, Gravity<D>{s.gravity})));
     if (M > F) {
-      // The solid's strain rate, density and artificial stress come from the solid alone (a
-      // fluid slipping past must not shear it, and walls are not part of it); the fluid acts on
-      // it through its pressure and the barrier force (METHOD §4).
+      // Fluid and solid see each other in the continuity and momentum sums (METHOD §4); the
+      // solid's strain rate and artificial stress come from the solid alone (a fluid slipping
+      // past must not shear it). Walls do not act on the solid.
       const unsigned solid = kind_bit(Kind::solid), solid_or_fluid = solid | kind_bit(Kind::fluid);
       const Real l0 = s.solid_options.particle_spacing > 0.0 ? s.solid_options.particle_spacing : s.spacing;
       const Real W_l0 = Kernel(s.smoothing_length_of(F)).value(l0);
@@ -284,11 +285,11 @@ template <int D> class SphRhs final : public OdeSystem {
           F, M, kernel, StoreSolidRates<D>{&target_},
           std::tuple<SolidStressForce<D>, AmongKinds<VelocityGradient<D>>, JaumannStressRate<D>>{
               {}, {{}, solid}, {s.solid.shear_modulus}},
-          when(Term::continuity, AmongKinds<Continuity<D>>{{}, solid}),
+          when(Term::continuity, AmongKinds<Continuity<D>>{{}, solid_or_fluid}),
           when(Term::artificial_stress,
                AmongKinds<ArtificialStress<D>>{{1.0 / W_l0, s.solid_options.artificial_stress_n}, solid}),
           when(Term::artificial_viscosity,
-               AmongKinds<ArtificialViscosity<D>>{{s.options.alpha, s.solid.sound_speed()}, solid_or_fluid}),
+               AmongKinds<ArtificialViscosity<D>>{{s.options.alpha, s.fluid.sound_speed, solid_c}, solid_or_fluid}),
           when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}),
           when(Term::barrier_force, BarrierReaction<D>{inv_barrier_step}),
           when(Term::gravity, Gravity<D>{s.gravity})));

@@ -1,6 +1,7 @@
 #pragma once
 // Lattice geometry for scenes: blocks of particles and dummy-particle walls with layers.
-// Points lie on the lattice origin + k dx (k integer), so fluid and walls share one lattice.
+// Points lie on the lattice origin + k dx (k integer), so fluid and walls share one lattice;
+// origin (dx/2, ...) puts them at cell centres, so blocks of different spacing tile a region.
 #include <array>
 #include <cmath>
 #include <functional>
@@ -45,8 +46,8 @@ template <int D> Vec<D> lattice_point(const Vec<D>& origin, const std::array<lon
 /// Adds one particle per lattice point in the box [lo, hi]; returns how many.
 template <int D>
 Index add_block(ParticleSet<D>& P, const Vec<D>& lo, const Vec<D>& hi, Real dx, Real mass,
-                const std::function<Real(const Vec<D>&)>& density, Kind kind, std::uint16_t body) {
-  const Vec<D> origin = Vec<D>::Zero();
+                const std::function<Real(const Vec<D>&)>& density, Kind kind, std::uint16_t body,
+                const Vec<D>& origin = Vec<D>::Zero()) {
   Index added = 0;
   LatticeRange<D>(origin, lo, hi, dx).for_each([&](const std::array<long, D>& k) {
     const Vec<D> x = lattice_point<D>(origin, k, dx);
@@ -60,9 +61,9 @@ Index add_block(ParticleSet<D>& P, const Vec<D>& lo, const Vec<D>& hi, Real dx, 
 /// and `layers - 1` more outside it, up to the height hi[up]. Outer particles carry the pressure
 /// of the wall-layer particle nearest to them.
 template <int D>
-Index add_box_walls(ParticleSet<D>& P, const Vec<D>& lo, const Vec<D>& hi, Real dx, int layers,
-                    Real mass, Real density, std::uint16_t body) {
-  const Vec<D> origin = Vec<D>::Zero();
+Index add_box_walls(ParticleSet<D>& P, const Vec<D>& lo, const Vec<D>& hi, Real dx, int layers, Real mass,
+                    const std::function<Real(const Vec<D>&)>& density, std::uint16_t body,
+                    const Vec<D>& origin = Vec<D>::Zero()) {
   const LatticeRange<D> inner(origin, lo, hi, dx);
   LatticeRange<D> outer = inner;
   for (int d = 0; d < D; ++d) {
@@ -80,12 +81,18 @@ Index add_box_walls(ParticleSet<D>& P, const Vec<D>& lo, const Vec<D>& hi, Real 
       nearest[d] = std::clamp(k[d], inner.first[d], inner.last[d]);
     }
     if (interior) return;
-    const Index i = P.add(lattice_point<D>(origin, k, dx), mass, density, Kind::wall, body);
+    const Vec<D> x = lattice_point<D>(origin, k, dx);
+    const Index i = P.add(x, mass, density(x), Kind::wall, body);
     if (nearest == k) on_wall[k] = i;
     else behind.emplace_back(i, nearest);
   });
   for (const auto& [i, k] : behind) P.pressure_source[i] = on_wall.at(k);
   return Index(on_wall.size() + behind.size());
+}
+template <int D>
+Index add_box_walls(ParticleSet<D>& P, const Vec<D>& lo, const Vec<D>& hi, Real dx, int layers, Real mass,
+                    Real density, std::uint16_t body, const Vec<D>& origin = Vec<D>::Zero()) {
+  return add_box_walls<D>(P, lo, hi, dx, layers, mass, [density](const Vec<D>&) { return density; }, body, origin);
 }
 
 }  // namespace sphfsi

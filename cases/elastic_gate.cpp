@@ -1,0 +1,187 @@
+// elastic-gate (METHOD §6.3; experiment of Antoci, Gallati & Sibilla 2007): a water column held
+// by a rubber gate clamped at its top; released at t = 0, the gate bends and the water escapes
+// under its free end. Fluid and solid coupled as METHOD §4 (pressure in both sums, barrier force).
+#include <algorithm>
+#include <cmath>
+
+#include "cases/common.hpp"
+#include "cases/registry.hpp"
+#include "cases/solid_common.hpp"
+#include "src/io/reference_data.hpp"
+
+namespace sphfsi {
+namespace {
+
+void declare(Parameters& p) {
+  using C = Parameters::Check;
+  declare_solid_parameters(p, 1100.0, 2e7, 4.27e6);  // E = 11.96 MPa, nu = 0.400
+  p.real_or_auto("dx_fluid", std::nullopt, "m", "fluid spacing near the gate (auto: dx)", C::positive);
+  p.real_or_auto("dx_fluid_far", std::nullopt, "m",
+                 "fluid spacing farther from the gate (auto: 2 dx_fluid; equal to dx_fluid: a uniform set-up)", C::positive);
+  p.real_or_auto("dx_solid", std::nullopt, "m", "gate particle spacing (auto: dx)", C::positive);
+  p.real("fine_width", 0.02, "m", "width of the fine fluid region in front of the gate (variable spacing)", C::non_negative);
+  p.real("water_length", 0.1, "m", "water column from the left wall (x = 0) to the gate's upstream face", C::positive);
+  p.real("water_depth", 0.14, "m", "initial water depth", C::positive);
+  p.real("gate_thickness", 0.005, "m", "thickness of the rubber gate", C::positive);
+  p.real("gate_length", 0.079, "m", "free length of the gate, from its free end at the floor up to the clamp", C::positive);
+  p.real("clamp_top", 0.16, "m", "top of the held (clamped) part of the gate above its free length", C::positive);
+  p.real("floor_downstream", 0.4, "m", "floor length downstream of the gate (a wall closes it at its end)", C::positive);
+  p.real("wall_height", 0.16, "m", "height of the left and end walls", C::positive);
+  p.boolean("barrier", true, "barrier force between fluid and gate (Eq. 37-38)");
+  p.real_or_auto("barrier_dt", std::nullopt, "s", "characteristic step dt_b of the barrier force (auto: dt, or the CFL step when dt is auto)", C::positive);
+  p.text("interface_normals", "ordered", "interface normals: ordered (Eq. 39-40) or colour (kernel gradient of the solid's colour function)",
+         {"ordered", "colour"});
+  p.real("level_probe_x", 0.05, "m", "where the water level is probed", C::positive);
+  p.set_default("dx", "0.001");
+  p.set_default("dt", "3e-6");
+  p.set_default("t_end", "0.4");
+  p.set_default("frame_interval", "0.01");
+  p.set_default("probe_interval", "0.001");
+}
+
+/// The spacing a `_or_auto` parameter resolves to.
+Real spacing(const Parameters& p, const std::string& name, Real fallback) {
+  const auto v = p.get_real_or_auto(name);
+  return v ? *v : fallback;
+}
+
+Scene<2> build(const Parameters& p) {
+  Scene<2> s;
+  s.case_name = "elastic-gate";
+  s.bodies = {"water", "tank", "gate", "clamp"};
+  const Real dx_f = spacing(p, "dx_fluid", p.get_real("dx")), dx_c = spacing(p, "dx_fluid_far", 2.0 * dx_f);
+  const Real dx_s = spacing(p, "dx_solid", p.get_real("dx"));
+  const Real x_gate = p.get_real("water_length"), depth = p.get_real("water_depth");
+  const Real thickness = p.get_real("gate_thickness"), gate_length = p.get_real("gate_length");
+  const Real clamp_top = p.get_real("clamp_top"), wall_height = p.get_real("wall_height");
+  if (dx_c < dx_f) throw InputError("dx_fluid_far must not be smaller than dx_fluid");
+  if (clamp_top <= gate_length) throw InputError("clamp_top must be above gate_length");
+  if (clamp_top < depth) throw InputError("clamp_top must reach the water surface (water_depth)");
+  const long n_cols = std::lround(thickness / dx_s), n_free = std::lround(gate_length / dx_s);
+  const long n_clamp = std::lround((clamp_top - gate_length) / dx_s);
+  if (n_cols < 2) throw InputError("dx_solid: the gate needs at least 2 particles across its thickness");
+  if (n_free < 2 || n_clamp < 1) throw InputError("dx_solid is too coarse for the gate's length and clamp");
+  // The fine region [x_fine, x_gate] ends on the coarse lattice and holds whole fine cells.
+  const Real x_fine = std::max(0.0, std::round((x_gate - p.get_real("fine_width")) / dx_c) * dx_c);
+  const Real fine_cells = (x_gate - x_fine) / dx_f;
+  if (dx_c > dx_f && std::abs(fine_cells - std::round(fine_cells)) > 1e-6)
+    throw InputError("dx_fluid_far / dx_fluid: the fine region must hold a whole number of fine cells");
+
+  setup_fluid(s, p, depth);
+  setup_solid(s, p);
+  const Real h_factor = p.get_real("h_factor");
+  const Real dx_min = std::min(dx_f, dx_s), dx_max = std::max(dx_c, dx_s);
+  s.spacing = dx_min;
+  s.options.smoothing_length = h_factor * dx_max;
+  s.options.neighbor_skin = p.get_real("skin") * 2.0 * h_factor * dx_min;
+  s.solid_options.particle_spacing = dx_s;
+  const bool variable = dx_f != dx_c || dx_f != dx_s;
+  auto set_h = [&](Real dx) {
+    if (variable) s.particles.smoothing_length.resize(std::size_t(s.particles.size()), h_factor * dx);
+  };
+  auto cell_origin = [](Real dx) { return Vec<2>(0.5 * dx, 0.5 * dx); };
+
+  // Water: cell-centred blocks, coarse far from the gate and fine near it.
+  const Real rho0 = s.fluid.rest_density;
+  auto density = [&](const Vec<2>& x) { return initial_density(s, p, x, depth); };
+  if (x_fine > 0.0) {
+    add_block<2>(s.particles, {0.0, 0.0}, {x_fine, depth}, dx_c, rho0 * dx_c * dx_c, density, Kind::fluid, 0, cell_origin(dx_c));
+    set_h(dx_c);
+  }
+  add_block<2>(s.particles, {x_fine, 0.0}, {x_gate, depth}, dx_f, rho0 * dx_f * dx_f, density, Kind::fluid, 0,
+               Vec<2>(x_fine + 0.5 * dx_f, 0.5 * dx_f));
+  set_h(dx_f);
+  s.solid_begin = s.particles.size();
+
+  // Gate: n_cols columns; rows [0, n_free) free, the n_clamp rows above held (the clamp).
+  const Real rho_s = s.solid.rest_density, m_s = rho_s * dx_s * dx_s;
+  auto gate_particle = [&](long col, long row) { return s.solid_begin + Index(row * n_cols + col); };
+  for (long row = 0; row < n_free + n_clamp; ++row) {
+    if (row == n_free) s.clamp_begin = s.particles.size();
+    for (long col = 0; col < n_cols; ++col)
+      s.particles.add({x_gate + (Real(col) + 0.5) * dx_s, (Real(row) + 0.5) * dx_s}, m_s, rho_s, Kind::solid,
+                      row < n_free ? 2 : 3);
+  }
+  s.n_moving = s.particles.size();
+  set_h(dx_s);
+
+  // Tank: a left wall, the floor under the water, the gate and downstream, and an end wall;
+  // dummy particles at the fine fluid spacing.
+  const Real dx_w = dx_f, floor_end = x_gate + thickness + p.get_real("floor_downstream");
+  // The walls the water touches start at its hydrostatic pressure, as the water does (else the
+  // column drops onto a floor of zero pressure at the start).
+  auto wall_density = [&](const Vec<2>& x) {
+    return x[0] < x_gate ? initial_density(s, p, Vec<2>(x[0], std::max(x[1], 0.0)), depth) : rho0;
+  };
+  add_box_walls<2>(s.particles, {-0.5 * dx_w, -0.5 * dx_w}, {floor_end + 0.5 * dx_w, wall_height}, dx_w, wall_layers(p),
+                   rho0 * dx_w * dx_w, wall_density, 1, cell_origin(dx_w));
+  set_h(dx_w);
+  const Real margin = (wall_layers(p) + 1) * dx_w;
+  s.domain_min = Vec<2>(-margin, -margin);
+  s.domain_max = Vec<2>(floor_end + margin, wall_height + depth);
+
+  // The wetted surface, walked with the gate on the right: down its downstream face, along its
+  // free end, up its upstream face to the top of the clamp.
+  std::vector<Index> chain;
+  for (long row = n_free - 1; row >= 1; --row) chain.push_back(gate_particle(n_cols - 1, row));
+  for (long col = n_cols - 1; col >= 0; --col) chain.push_back(gate_particle(col, 0));
+  for (long row = 1; row < n_free + n_clamp; ++row) chain.push_back(gate_particle(0, row));
+  s.interface_chains = {chain};
+  if (p.get_bool("barrier")) {
+    s.terms.insert(Term::barrier_force);
+    const auto dt = p.get_real_or_auto("dt"), dt_b = p.get_real_or_auto("barrier_dt");
+    const Real c_max = std::max(s.fluid.sound_speed, s.solid.wave_speed());
+    s.solid_options.barrier_step = dt_b ? *dt_b : dt ? *dt : s.options.cfl * h_factor * dx_min / c_max;
+  }
+  s.solid_options.normals = p.get_text("interface_normals") == "colour" ? InterfaceNormals::colour : InterfaceNormals::ordered;
+
+  // Tip: the centre of the free end (the middle particle of the bottom row, or the two middle).
+  std::vector<Index> tip = {gate_particle(n_cols / 2, 0)};
+  if (n_cols % 2 == 0) tip.push_back(gate_particle(n_cols / 2 - 1, 0));
+  for (int axis : {0, 1})
+    s.probes.push_back({axis == 0 ? "tip_ux" : "tip_uy", [tip, axis](const ProbeContext<2>& c) {
+                          Real u = 0.0;
+                          for (Index i : tip) u += c.position[i][axis] - c.scene.particles.position[i][axis];
+                          return u / Real(tip.size());
+                        }});
+  s.probes.push_back({"water_level_m", water_level_probe<2>(p.get_real("level_probe_x"), dx_c)});
+  s.probes.push_back({"discharge_m2ps", discharge_probe<2>(x_gate + 0.5 * thickness, dx_f)});
+  s.probes.push_back({"penetrations", [](const ProbeContext<2>& c) { return penetrations(c); }});
+  return s;
+}
+
+/// Largest displacements and the RMSE against the experiment (Antoci et al. 2007, the
+/// Project-Chrono digitisation) at the experimental sample times up to the end of the run.
+nlohmann::json results(const ProbeTable& probes, const Parameters&) {
+  nlohmann::json r;
+  for (const char* axis : {"x", "y"}) {
+    const std::string column = std::string("tip_u") + axis;
+    const auto u = probes.column(column);
+    const auto peak = std::max_element(u.begin(), u.end());
+    r[column + "_max"] = *peak;
+    r[column + "_max_time"] = probes.time[std::size_t(peak - u.begin())];
+    const auto exp = read_reference(std::string("antoci_elastic_gate/exp_antoci2007_") + axis + "__chrono.csv");
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < exp.values[0].size(); ++k) {
+      const double t = exp.values[0][k];
+      if (t > probes.time.back()) break;
+      sum += sq(interpolate(probes.time, u, t) - exp.values[1][k]);
+      ++n;
+    }
+    if (n > 0) r[column + "_rmse"] = std::sqrt(sum / n);
+    r[column + "_rmse_points"] = n;
+  }
+  const auto pen = probes.column("penetrations");
+  r["penetrations_max"] = *std::max_element(pen.begin(), pen.end());
+  return r;
+}
+
+}  // namespace
+
+CaseInfo elastic_gate_case() {
+  return {"elastic-gate", "rubber gate released by a water column, fluid-structure interaction (METHOD 6.3, Antoci et al. 2007, 2D)",
+          declare, build, nullptr, results};
+}
+
+}  // namespace sphfsi
