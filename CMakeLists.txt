@@ -50,6 +50,7 @@ add_library(sphfsi_lib STATIC
   cases/plate_under_load.cpp
   cases/elastic_gate.cpp
   src/app/runner.cpp
+  src/app/sweep.cpp
   src/app/runner_2d.cpp
   src/app/runner_3d.cpp
 )

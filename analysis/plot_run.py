@@ -4,7 +4,9 @@
 Writes PNG files into RUN_DIR: the probe histories (every case), and per case
 dam-break: surge front against Martin & Moyce (1952) and Koshizuka & Oka (1996);
 gate-flow: free-surface profiles at t = 0, 0.05, 0.1, 0.2 s;
-hydrostatic-tank: bottom pressure against rho0 g H.
+hydrostatic-tank: bottom pressure against rho0 g H;
+elastic-gate: the tip displacement against the experiment and other codes, and particle
+snapshots (by body and by pressure) every 0.08 s as the paper's Fig. 8.
 """
 import os
 import sys
@@ -176,7 +178,61 @@ def plot_plate_under_load(run_dir, run, probes):
     plt.close(fig)
 
 
-CASE_PLOTS = {"oscillating-plate": plot_oscillating_plate, "plate-under-load": plot_plate_under_load, "dam-break": plot_dam_break, "gate-flow": plot_gate_flow, "hydrostatic-tank": plot_hydrostatic}
+# The curves of the elastic gate's tip (reference/antoci_elastic_gate); the experiment first.
+GATE_CURVES = [
+    ("exp_antoci2007_{}__chrono.csv", "experiment (Antoci et al. 2007)", "ko"),
+    ("sph_antoci2007_{}__chrono.csv", "SPH, Antoci et al. 2007", "b--"),
+    ("isphsph_khayyer2018_{}__ng2020.csv", "ISPH-SPH, Khayyer et al. 2018", "g-."),
+    ("sphvcpm_ng2020_{}.csv", "SPH-VCPM, Ng et al. 2020", "m:"),
+    ("sphfem_yang2012_{}__chrono.csv", "SPH-FEM, Yang et al. 2012", "c--"),
+]
+
+
+def plot_elastic_gate(run_dir, run, probes):
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    for ax, axis in zip(axes, "xy"):
+        for path, label, style in GATE_CURVES:
+            _, ref = read_reference("antoci_elastic_gate/" + path.format(axis))
+            ax.plot(ref[:, 0], ref[:, 1], style, mfc="none", label=label)
+        rmse = run.get("results", {}).get(f"tip_u{axis}_rmse")
+        label = "sphfsi" + (f" (RMSE {1000 * rmse:.1f} mm)" if rmse is not None else "")
+        ax.plot(probes["t"], probes[f"tip_u{axis}"], "r-", lw=2, label=label)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(f"tip u{axis} [m]")
+        ax.set_xlim(0, 0.4)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    p = run["parameters"]
+    fig.suptitle(f"Elastic gate: free-end displacement ({run['integrator']['name']}, fluid {p.get('dx_fluid')}/{p.get('dx_fluid_far')} m, solid {p.get('dx_solid')} m)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "tip_displacement.png"), dpi=120)
+    plt.close(fig)
+    frames = [(t, f) for t, f in read_frames(run_dir) if abs(t / 0.08 - round(t / 0.08)) < 1e-6]
+    if not frames:
+        return
+    fig, axes = plt.subplots(2, len(frames), figsize=(3 * len(frames), 6), squeeze=False)
+    for k, (t, f) in enumerate(frames):
+        x, kind = f["position"], f["kind"]
+        moving = kind != 1
+        for row, colour in enumerate([f["body"][moving], f["pressure"][moving]]):
+            ax = axes[row, k]
+            ax.scatter(x[kind == 1, 0], x[kind == 1, 1], s=0.3, c="0.6")
+            ax.scatter(x[moving, 0], x[moving, 1], s=0.5, c=colour, cmap="jet" if row else "viridis",
+                       vmin=0 if row else None, vmax=1500 if row else None)
+            ax.set_xlim(-0.005, 0.25)
+            ax.set_ylim(-0.005, 0.16)
+            ax.set_aspect("equal")
+            ax.set_xticks([])
+            ax.set_yticks([])
+        axes[0, k].set_title(f"t = {t:.2f} s")
+    axes[0, 0].set_ylabel("body")
+    axes[1, 0].set_ylabel("pressure 0-1500 Pa")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "snapshots.png"), dpi=120)
+    plt.close(fig)
+
+
+CASE_PLOTS = {"elastic-gate": plot_elastic_gate, "oscillating-plate": plot_oscillating_plate, "plate-under-load": plot_plate_under_load, "dam-break": plot_dam_break, "gate-flow": plot_gate_flow, "hydrostatic-tank": plot_hydrostatic}
 
 
 def main(run_dir):

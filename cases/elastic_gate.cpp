@@ -7,6 +7,7 @@
 #include "cases/common.hpp"
 #include "cases/registry.hpp"
 #include "cases/solid_common.hpp"
+#include "rhs/barrier_force.hpp"
 #include "src/io/reference_data.hpp"
 
 namespace sphfsi {
@@ -28,7 +29,8 @@ void declare(Parameters& p) {
   p.real("floor_downstream", 0.4, "m", "floor length downstream of the gate (a wall closes it at its end)", C::positive);
   p.real("wall_height", 0.16, "m", "height of the left and end walls", C::positive);
   p.boolean("barrier", true, "barrier force between fluid and gate (Eq. 37-38)");
-  p.real_or_auto("barrier_dt", std::nullopt, "s", "characteristic step dt_b of the barrier force (auto: dt, or the CFL step when dt is auto)", C::positive);
+  p.real_or_auto("barrier_dt", std::nullopt, "s",
+                 "characteristic step dt_b of the barrier force (auto: dt, or the CFL step when dt is auto, times the barrier's one-step gain)", C::positive);
   p.text("interface_normals", "ordered", "interface normals: ordered (Eq. 39-40) or colour (kernel gradient of the solid's colour function)",
          {"ordered", "colour"});
   p.real("level_probe_x", 0.05, "m", "where the water level is probed", C::positive);
@@ -130,8 +132,12 @@ Scene<2> build(const Parameters& p) {
   if (p.get_bool("barrier")) {
     s.terms.insert(Term::barrier_force);
     const auto dt = p.get_real_or_auto("dt"), dt_b = p.get_real_or_auto("barrier_dt");
+    // dt_b: the paper's dt (or the CFL step), raised to the smallest step at which the barrier
+    // cannot reverse an approaching pair within one step; at the paper's dt itself the barrier
+    // reverses the approach several-fold each step and the run diverges (docs/validation.md).
     const Real c_max = std::max(s.fluid.sound_speed, s.solid.wave_speed());
-    s.solid_options.barrier_step = dt_b ? *dt_b : dt ? *dt : s.options.cfl * h_factor * dx_min / c_max;
+    const Real step = dt ? *dt : s.options.cfl * h_factor * dx_min / c_max;
+    s.solid_options.barrier_step = dt_b ? *dt_b : step * std::max(1.0, barrier_gain(s));
   }
   s.solid_options.normals = p.get_text("interface_normals") == "colour" ? InterfaceNormals::colour : InterfaceNormals::ordered;
 

@@ -5,7 +5,11 @@
 //   R = |r_ab| / h, 0 < R < 2,
 // and m_b f_b = -m_a f_a on b (Newton's third law). dt_b is the scene's fixed characteristic
 // step (METHOD §5a), so the right-hand side stays a function of (t, y).
+#include <algorithm>
+#include <vector>
+
 #include "rhs/pair_geometry.hpp"
+#include "src/scene/scene.hpp"
 
 namespace sphfsi {
 
@@ -16,6 +20,34 @@ Vec<D> barrier_acceleration(const Vec<D>& v_ab, const Vec<D>& n_b, Real distance
   const Real R = distance / h;
   if (!(approach < 0.0) || !(R > 0.0 && R < 2.0)) return Vec<D>::Zero();
   return (-approach * inv_dt / 3.0) * ((1.0 - 0.25 * R) / (0.25 * R)) * n_b;
+}
+
+/// The barrier's one-step gain in the scene's initial configuration: in a step dt an approaching
+/// pair's normal velocity loses (dt / dt_b) G of itself, where G sums (1/3)(1 - R/4)/(R/4) over
+/// the fluid particle's interface neighbours, plus the same weighted by m_fluid / m_solid over the
+/// interface particle's fluid neighbours (the reaction). With dt_b < G dt one step reverses the
+/// approach, and the reversal grows from step to step (see docs/validation.md).
+template <int D> Real barrier_gain(const Scene<D>& s) {
+  const auto& P = s.particles;
+  std::vector<char> on_interface(std::size_t(P.size()), 0);
+  for (const auto& chain : s.interface_chains)
+    for (Index i : chain) on_interface[i] = 1;
+  std::vector<Real> solid_sum(std::size_t(P.size()), 0.0);
+  Real fluid_max = 0.0;
+  for (Index a = 0; a < s.solid_begin; ++a) {
+    Real sum = 0.0;
+    for (Index b = s.solid_begin; b < s.n_moving; ++b) {
+      if (!on_interface[b]) continue;
+      const Real h = 0.5 * (s.smoothing_length_of(a) + s.smoothing_length_of(b));
+      const Real R = (P.position[a] - P.position[b]).norm() / h;
+      if (!(R > 0.0 && R < 2.0)) continue;
+      const Real g = (1.0 - 0.25 * R) / (0.25 * R) / 3.0;
+      sum += g;
+      solid_sum[b] += P.mass[a] / P.mass[b] * g;
+    }
+    fluid_max = std::max(fluid_max, sum);
+  }
+  return fluid_max + *std::max_element(solid_sum.begin(), solid_sum.end());
 }
 
 /// On fluid particle i from each interface solid neighbour j (normal non-zero).

@@ -291,6 +291,8 @@ template <int D> class SphRhs final : public OdeSystem {
           when(Term::artificial_viscosity,
                AmongKinds<ArtificialViscosity<D>>{{s.options.alpha, s.fluid.sound_speed, solid_c}, solid_or_fluid}),
           when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}),
+          when(Term::laminar_viscosity,  // the reaction to the fluid's viscous drag
+               AmongKinds<LaminarViscosity<D>>{{s.fluid.dynamic_viscosity}, kind_bit(Kind::fluid)}),
           when(Term::barrier_force, BarrierReaction<D>{inv_barrier_step}),
           when(Term::gravity, Gravity<D>{s.gravity})));
       if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)

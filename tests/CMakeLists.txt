@@ -7,6 +7,7 @@ add_executable(sphfsi_tests
   unit/test_sph_operators.cpp
   unit/test_integrators.cpp
   unit/test_solid.cpp
+  unit/test_fsi.cpp
   validation/test_fluid_cases.cpp
   validation/test_solid_cases.cpp
   validation/test_every_case_runs.cpp

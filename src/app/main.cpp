@@ -1,13 +1,17 @@
 // sphfsi: the command line.
 //   sphfsi run CASE|FILE.toml [--out DIR] [--set key=value ...] [--integrator pc|erk:NAME]
 //              [--threads N] [--quiet] [--overwrite] [--no-plot]
+//   sphfsi sweep CASE|FILE.toml|PRESET [--grid key=v1,v2,...] [--set key=value ...] [--out DIR]
+//                [--jobs N] [--threads N] [--no-plot]
 //   sphfsi cases [--parameters]
 //   sphfsi --version
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "cases/registry.hpp"
 #include "src/app/runner.hpp"
+#include "src/app/sweep.hpp"
 
 using namespace sphfsi;
 
@@ -50,6 +54,18 @@ int main(int argc, char** argv) {
   bool no_plot = false;
   run_cmd->add_flag("--no-plot", no_plot, "do not draw the plots at the end");
 
+  SweepOptions sweep;
+  std::vector<std::string> sweep_sets;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a case over a family of parameter sets, members in parallel");
+  sweep_cmd->add_option("target", sweep.target, "case name with --grid, a sweep FILE.toml, or a preset (gate-stiffness, gate-thickness)")->required();
+  sweep_cmd->add_option("--grid", sweep.grid, "key=v1,v2,... (repeatable: the Cartesian product)")->take_all();
+  sweep_cmd->add_option("--set", sweep_sets, "override a parameter in every member: key=value")->take_all();
+  sweep_cmd->add_option("--out", sweep.out_dir, "sweep folder (default sweeps/NAME)");
+  sweep_cmd->add_option("--jobs", sweep.jobs, "members run at once (default: cores / threads)")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads per member (default 1)")->check(CLI::PositiveNumber);
+  bool sweep_no_plot = false;
+  sweep_cmd->add_flag("--no-plot", sweep_no_plot, "do not draw the family plots");
+
   bool with_parameters = false;
   auto* cases_cmd = app.add_subcommand("cases", "list the built-in cases");
   cases_cmd->add_flag("--parameters", with_parameters, "also list each case's parameters and defaults");
@@ -65,6 +81,11 @@ int main(int argc, char** argv) {
     if (cases_cmd->parsed()) {
       list_cases(with_parameters);
       return 0;
+    }
+    if (sweep_cmd->parsed()) {
+      for (const auto& s : sweep_sets) sweep.sets.push_back(split_setting(s));
+      sweep.plot = !sweep_no_plot;
+      return sweep_command(sweep, std::filesystem::read_symlink("/proc/self/exe").string());
     }
     for (const auto& s : sets) run.sets.push_back(split_setting(s));
     run.plot = !no_plot;

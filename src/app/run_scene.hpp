@@ -102,6 +102,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["terms"] = terms;
   record["smoothing_length_m"] = scene.options.smoothing_length;
   record["sound_speed_mps"] = scene.fluid.sound_speed;
+  if (scene.has_solid()) record["solid_wave_speed_mps"] = scene.solid.wave_speed();
+  if (scene.has(Term::barrier_force)) record["barrier_step_s"] = scene.solid_options.barrier_step;
   record["status"] = "running";
   write_json_atomic(dir + "/run.json", record);
 

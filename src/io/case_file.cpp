@@ -9,27 +9,34 @@
 
 namespace sphfsi {
 
-CaseFile parse_case_text(const std::string& text, const std::string& source) {
-  toml::table table;
+toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
-    table = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw InputError(source + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) +
                      ": " + std::string(e.description()));
   }
+}
+
+std::string toml_value_text(const toml::node& node, const std::string& where) {
+  if (auto s = node.as_string()) return s->get();
+  if (auto i = node.as_integer()) return std::to_string(i->get());
+  if (auto f = node.as_floating_point()) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", f->get());
+    return buf;
+  }
+  if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
+  throw InputError(where + ": only numbers, booleans and strings are allowed");
+}
+
+CaseFile parse_case_text(const std::string& text, const std::string& source) {
+  const toml::table table = parse_toml(text, source);
   CaseFile file;
   for (const auto& [key, node] : table) {
     const std::string name(key.str());
-    std::string value;
-    if (auto s = node.as_string()) value = s->get();
-    else if (auto i = node.as_integer()) value = std::to_string(i->get());
-    else if (auto f = node.as_floating_point()) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", f->get());
-      value = buf;
-    } else if (auto b = node.as_boolean()) value = b->get() ? "true" : "false";
-    else throw InputError(source + ": " + name + ": only numbers, booleans and strings are allowed");
+    const std::string value = toml_value_text(node, source + ": " + name);
     if (name == "case") file.case_name = value;
     else file.settings.emplace_back(name, value);
   }
@@ -37,12 +44,14 @@ CaseFile parse_case_text(const std::string& text, const std::string& source) {
   return file;
 }
 
-CaseFile read_case_file(const std::string& path) {
+std::string read_text_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError("cannot read case file " + path);
+  if (!in) throw InputError("cannot read " + path);
   std::stringstream text;
   text << in.rdbuf();
-  return parse_case_text(text.str(), path);
+  return text.str();
 }
+
+CaseFile read_case_file(const std::string& path) { return parse_case_text(read_text_file(path), path); }
 
 }  // namespace sphfsi

@@ -5,9 +5,17 @@
 //   integrator = "erk:ARKODE_DORMAND_PRINCE_7_4_5"
 #include <string>
 #include <utility>
+#include <toml++/toml.h>
 #include <vector>
 
 namespace sphfsi {
+
+/// Parses TOML text; a syntax error becomes an InputError naming source:line:column.
+toml::table parse_toml(const std::string& text, const std::string& source);
+/// A number, boolean or string as the text `--set` would take; InputError otherwise.
+std::string toml_value_text(const toml::node& node, const std::string& where);
+/// The whole file; InputError if it cannot be read.
+std::string read_text_file(const std::string& path);
 
 struct CaseFile {
   std::string case_name;

@@ -5,6 +5,8 @@
 
 namespace sphfsi {
 
+/// Writes a temporary file beside `path`, flushes it, renames it over `path`.
+void write_file_atomically(const std::string& path, const std::string& text);
 void write_json_atomic(const std::string& path, const nlohmann::json& record);
 
 }  // namespace sphfsi

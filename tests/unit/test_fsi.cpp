@@ -1,0 +1,152 @@
+// Fluid-solid coupling: the barrier force (Eq. 37-38), interface normals (Eq. 39-40 and the
+// colour gradient), and momentum conservation of the coupled right-hand side.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "cases/registry.hpp"
+#include "rhs/barrier_force.hpp"
+#include "rhs/sph_rhs.hpp"
+#include "src/scene/geometry.hpp"
+
+using namespace sphfsi;
+
+namespace {
+
+constexpr double DX = 0.002, H = 1.3 * DX;
+
+/// A fluid block beside a solid block (x < 0 fluid, x > 0 solid), no walls, no gravity, random
+/// velocities; the solid's column facing the fluid is its interface (walked upwards, solid on
+/// the right, so its normals point to -x).
+Scene<2> fluid_beside_solid(unsigned seed, bool with_barrier, bool variable_h) {
+  Scene<2> s;
+  s.case_name = "test";
+  s.bodies = {"water", "solid"};
+  s.spacing = DX;
+  s.fluid = {1000.0, 20.0, 1e-3};
+  s.solid = {1100.0, 2e7, 4.27e6};
+  s.options.smoothing_length = 1.3 * DX;
+  s.options.alpha = 0.3;
+  s.options.neighbor_skin = 0.1 * DX;
+  s.terms = {Term::continuity, Term::pressure_force, Term::laminar_viscosity, Term::artificial_viscosity, Term::xsph,
+             Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force, Term::artificial_stress};
+  if (with_barrier) s.terms.insert(Term::barrier_force);
+  s.solid_options.barrier_step = 1e-5;
+  const Vec<2> origin(0.5 * DX, 0.5 * DX);
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  auto density = [&](const Vec<2>&) { return 1000.0 * (1.0 + 0.01 * u(gen)); };
+  add_block<2>(s.particles, {-8 * DX, 0.0}, {0.0, 10 * DX}, DX, 1000.0 * DX * DX, density, Kind::fluid, 0, origin);
+  s.solid_begin = s.particles.size();
+  add_block<2>(s.particles, {0.0, 0.0}, {5 * DX, 10 * DX}, DX, 1100.0 * DX * DX, [](const Vec<2>&) { return 1100.0; },
+               Kind::solid, 1, origin);
+  s.n_moving = s.clamp_begin = s.particles.size();
+  for (auto& v : s.particles.velocity) v = Vec<2>(u(gen), u(gen));
+  std::vector<Index> face;
+  for (Index i = s.solid_begin; i < s.n_moving; ++i)
+    if (s.particles.position[i][0] < DX) face.push_back(i);
+  std::sort(face.begin(), face.end(), [&](Index a, Index b) { return s.particles.position[a][1] < s.particles.position[b][1]; });
+  s.interface_chains = {face};
+  if (variable_h)
+    for (Index i = 0; i < s.particles.size(); ++i) s.particles.smoothing_length.push_back(H * (i < s.solid_begin ? 1.0 : 0.8));
+  s.domain_min = Vec<2>(-12 * DX, -4 * DX);
+  s.domain_max = Vec<2>(9 * DX, 14 * DX);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("barrier force: zero when separating or beyond 2h, grows as R -> 0 (Eq. 37-38)", "[fsi]") {
+  const Vec<2> n(-1.0, 0.0);  // the interface faces -x
+  const double inv_dt = 1.0 / 3e-6;
+  const Vec<2> approaching(0.1, 0.0), separating(-0.1, 0.0), sliding(0.0, 0.3);
+  CHECK(barrier_acceleration<2>(separating, n, 0.5 * H, H, inv_dt).isZero());
+  CHECK(barrier_acceleration<2>(sliding, n, 0.5 * H, H, inv_dt).isZero());
+  CHECK(barrier_acceleration<2>(approaching, n, 2.0 * H, H, inv_dt).isZero());
+  CHECK(barrier_acceleration<2>(approaching, n, 2.5 * H, H, inv_dt).isZero());
+  // Pushes the fluid back along n, by (1/3)(v.n/dt)(1 - R/4)/(R/4).
+  const Vec<2> a = barrier_acceleration<2>(approaching, n, H, H, inv_dt);
+  CHECK(a[0] == Approx(-(0.1 * inv_dt / 3.0) * 3.0));
+  CHECK(a[1] == 0.0);
+  double previous = 0.0;
+  for (double R : {1.9, 1.5, 1.0, 0.5, 0.2, 0.05}) {
+    const double magnitude = barrier_acceleration<2>(approaching, n, R * H, H, inv_dt).norm();
+    CHECK(magnitude > previous);
+    previous = magnitude;
+  }
+}
+
+TEST_CASE("the coupled right-hand side conserves momentum: pair forces and the barrier's reaction", "[fsi]") {
+  for (int variant = 0; variant < 3; ++variant) {
+    const Scene<2> s = fluid_beside_solid(7, variant > 0, variant == 2);
+    SphRhs<2> rhs(s);
+    std::vector<Real> y(rhs.size()), ydot(rhs.size());
+    rhs.initial_state(y.data());
+    rhs.rhs(0.0, y.data(), ydot.data());
+    Vec<2> momentum_rate = Vec<2>::Zero(), fluid_rate = Vec<2>::Zero(), scale = Vec<2>::Zero();
+    for (Index i = 0; i < s.n_moving; ++i) {
+      const Vec<2> f = s.particles.mass[i] * rhs.layout().velocity(ydot.data(), i);
+      momentum_rate += f;
+      if (i < s.solid_begin) fluid_rate += f;
+      scale += f.cwiseAbs();
+    }
+    CHECK(fluid_rate.norm() > 1e-3 * scale.norm());  // the phases do push each other ...
+    CHECK(momentum_rate.norm() <= 1e-12 * scale.norm());  // ... equally and oppositely
+  }
+}
+
+TEST_CASE("the barrier acts only on approaching pairs: momentum exchanged equals the barrier's sum", "[fsi]") {
+  // The same scene with and without the barrier: the difference of the accelerations is the
+  // barrier alone; its total momentum rate is zero and it pushes approaching fluid back (+n).
+  const Scene<2> with = fluid_beside_solid(11, true, false), without = fluid_beside_solid(11, false, false);
+  SphRhs<2> a(with), b(without);
+  std::vector<Real> y(a.size()), da(a.size()), db(a.size());
+  a.initial_state(y.data());
+  a.rhs(0.0, y.data(), da.data());
+  b.rhs(0.0, y.data(), db.data());
+  Vec<2> total = Vec<2>::Zero(), fluid = Vec<2>::Zero();
+  for (Index i = 0; i < with.n_moving; ++i) {
+    const Vec<2> f = with.particles.mass[i] * (a.layout().velocity(da.data(), i) - a.layout().velocity(db.data(), i));
+    total += f;
+    if (i < with.solid_begin) fluid += f;
+  }
+  CHECK(fluid.norm() > 0.0);
+  CHECK(total.norm() <= 1e-12 * fluid.norm());
+  CHECK(fluid[0] < 0.0);  // fluid pushed away from the solid (towards -x)
+}
+
+TEST_CASE("interface normals: exact on a straight interface; colour normals agree on the gate", "[fsi]") {
+  const Scene<2> s = fluid_beside_solid(3, true, false);
+  std::vector<Vec<2>> normal(std::size_t(s.particles.size()), Vec<2>::Zero());
+  ordered_normals(s.interface_chains, s.particles.position.data(), normal.data());
+  for (Index i : s.interface_chains[0]) CHECK((normal[i] - Vec<2>(-1.0, 0.0)).norm() < 1e-15);
+
+  // The elastic gate: Eq. 39-40 along its wetted surface against the colour gradient.
+  const CaseInfo& gate = find_case("elastic-gate");
+  for (const char* normals : {"ordered", "colour"}) {
+    Parameters p = case_parameters(gate);
+    p.set("dx", "0.0025", "test");
+    p.set("dx_solid", "0.00125", "test");
+    p.set("dx_fluid_far", "0.0025", "test");
+    p.set("interface_normals", normals, "test");
+    const Scene<2> g = gate.build_2d(p);
+    SphRhs<2> rhs(g);
+    std::vector<Real> y(rhs.size()), ydot(rhs.size());
+    rhs.initial_state(y.data());
+    rhs.rhs(0.0, y.data(), ydot.data());
+    static std::vector<Vec<2>> ordered;
+    if (std::string(normals) == "ordered") {
+      ordered = rhs.normals();
+      continue;
+    }
+    int faces = 0;
+    const auto& chain = g.interface_chains[0];
+    for (std::size_t k = 1; k + 1 < chain.size(); ++k) {  // the ends are one-sided in Eq. 39-40
+      const Index i = chain[k];
+      const double cos_angle = ordered[i].dot(rhs.normals()[i]);
+      // Corners: Eq. 39-40 gives the diagonal, the colour gradient leans the same way.
+      CHECK(cos_angle > 0.9);
+      if (cos_angle > 1.0 - 1e-9) ++faces;
+    }
+    CHECK(faces > int(chain.size()) - 10);  // all but the corners agree exactly
+  }
+}
