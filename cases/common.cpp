@@ -112,14 +112,30 @@ template <int D> Real penetrations(const ProbeContext<D>& c) {
   std::vector<Vec<D>> solid(c.position.begin() + s.solid_begin, c.position.begin() + s.n_moving);
   CellList<D> cells(s.domain_min, s.domain_max, kernel.support());
   cells.bin(solid);
+  // The colour gradient of every solid particle: about 0.59 / h on a lattice's outer row,
+  // 0.07 / h on the next, 0 inside; its direction gives the outward normal.
+  std::vector<Vec<D>> colour_gradient(solid.size(), Vec<D>::Zero());
+  for (std::size_t b = 0; b < solid.size(); ++b)
+    cells.for_each_near(solid[b], [&](Index k) {
+      const Vec<D> r = solid[b] - solid[k];
+      const Real d = r.norm();
+      const Index j = s.solid_begin + k;
+      if (d > 0.0) colour_gradient[b] += s.particles.mass[j] / c.density[j] * kernel.derivative(d) / d * r;
+    });
+  const Real surface = 0.3 / kernel.h;
   Index inside = 0;
   for (Index i = 0; i < s.solid_begin; ++i) {
-    Real colour = 0.0;
+    Real nearest2 = sq(kernel.support());
+    Index nearest = -1;
     cells.for_each_near(c.position[i], [&](Index k) {
-      const Index j = s.solid_begin + k;
-      colour += s.particles.mass[j] / c.density[j] * kernel.value((c.position[i] - c.position[j]).norm());
+      const Real d2 = (c.position[i] - solid[k]).squaredNorm();
+      if (d2 < nearest2) nearest2 = d2, nearest = k;
     });
-    if (colour > 0.5) ++inside;
+    if (nearest < 0) continue;
+    const Vec<D>& g = colour_gradient[nearest];
+    // Nearer to an interior particle than to any surface one, or behind the nearest surface
+    // particle (the gradient points into the solid).
+    if (g.norm() < surface || (c.position[i] - solid[nearest]).dot(g) > 0.0) ++inside;
   }
   return Real(inside);
 }

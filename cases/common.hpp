@@ -34,9 +34,10 @@ template <int D> std::function<Real(const ProbeContext<D>&)> water_level_probe(R
 /// Volume flux per unit width in +x through the section x = x_probe: the flux of the fluid in a
 /// slab 2 width wide around it, q = sum u_i V_i / (2 width) [m^2/s].
 template <int D> std::function<Real(const ProbeContext<D>&)> discharge_probe(Real x_probe, Real width);
-/// Fluid particles inside the solid: where the solid's colour function
-/// c(x) = sum_solid V_j W(x - x_j) exceeds 1/2, i.e. behind the solid's surface (c = 1 inside,
-/// 1/2 on a flat surface).
+/// Fluid particles inside the solid: those whose nearest solid particle (within the kernel
+/// support) is an interior one, or a surface one (colour gradient |grad c| > 0.3 / h) that the
+/// fluid particle lies behind, (x - x_b) . grad c_b > 0. Needs no interface list, so it checks
+/// every face of every solid body.
 template <int D> Real penetrations(const ProbeContext<D>& c);
 
 }  // namespace sphfsi

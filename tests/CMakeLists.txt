@@ -11,6 +11,7 @@ add_executable(sphfsi_tests
   validation/test_fluid_cases.cpp
   validation/test_solid_cases.cpp
   validation/test_every_case_runs.cpp
+  validation/test_fsi_cases.cpp
 )
 target_link_libraries(sphfsi_tests PRIVATE sphfsi_lib Catch2::Catch2)
 catch_discover_tests(sphfsi_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "cases/common.hpp"
 #include "cases/registry.hpp"
 #include "rhs/barrier_force.hpp"
 #include "rhs/sph_rhs.hpp"
@@ -149,4 +150,25 @@ TEST_CASE("interface normals: exact on a straight interface; colour normals agre
     }
     CHECK(faces > int(chain.size()) - 10);  // all but the corners agree exactly
   }
+}
+
+TEST_CASE("penetration count: a fluid particle behind the solid's surface counts, one in front does not", "[fsi]") {
+  Scene<2> s = fluid_beside_solid(5, false, false);
+  for (auto& v : s.particles.velocity) v.setZero();
+  SphRhs<2> rhs(s);
+  std::vector<Real> y(rhs.size());
+  rhs.initial_state(y.data());
+  auto count = [&](const Vec<2>& x) {
+    rhs.layout().position(y.data(), 0) = x;  // move fluid particle 0
+    rhs.unpack(y.data());
+    const ProbeContext<2> c{s, 0.0, rhs.positions(), rhs.velocities(), y.data() + rhs.layout().density_offset(),
+                            rhs.pressures(), rhs.deviatoric_stresses()};
+    return penetrations(c);
+  };
+  CHECK(count({-7.5 * DX, 0.5 * DX}) == 0.0);   // where it was
+  CHECK(count({-0.2 * DX, 5.2 * DX}) == 0.0);   // in front of the face (solid cells start at x = 0)
+  CHECK(count({0.3 * DX, 5.2 * DX}) == 0.0);    // in front of the face row (its centres at x = DX/2)
+  CHECK(count({0.7 * DX, 5.2 * DX}) == 1.0);    // just behind it
+  CHECK(count({2.5 * DX, 5.0 * DX}) == 1.0);    // deep inside
+  CHECK(count({5.2 * DX, 5.0 * DX}) == 0.0);    // beyond the far face (no fluid there, still outside)
 }

@@ -20,6 +20,8 @@ TEST_CASE("every case runs a few steps with pc and ERK, in 2D and 3D where suppo
             {"dim", std::to_string(dim)}, {"integrator", integrator}, {"t_end", "0.002"},
             {"frame_interval", "0.001"}, {"probe_interval", "0.001"}, {"dx", fluid ? "0.02" : "0.005"}};
         if (c.name == "hydrostatic-tank" || c.name == "dam-break") sets.push_back({"tank_width", "0.1"});
+        if (c.name == "elastic-gate") sets.insert(sets.end(), {{"dx", "0.0025"}, {"dx_solid", "0.00125"}, {"t_end", "0.0006"},
+                                                               {"frame_interval", "0.0003"}, {"probe_interval", "0.0003"}});
         const auto r = run_case(c.name, sets, "every-" + c.name + "-" + std::to_string(dim) + integrator.substr(0, 3));
         CHECK(r["status"] == "completed");
         CHECK(r["steps"].get<long>() > 0);

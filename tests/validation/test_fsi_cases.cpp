@@ -1,0 +1,105 @@
+// Fluid-structure interaction at CI size: a fluid block thrown at an elastic wall, and the
+// elastic gate against the early experimental points (METHOD §4, §6.3).
+#include <catch2/catch.hpp>
+
+#include "cases/common.hpp"
+#include "integrators/integrator.hpp"
+#include "rhs/barrier_force.hpp"
+#include "rhs/sph_rhs.hpp"
+#include "tests/run_case.hpp"
+
+using namespace sphfsi;
+using sphfsi::testing::run_case;
+
+namespace {
+
+/// A 0.02 x 0.04 m water block at 3 m/s towards an elastic slab (the gate's rubber, 0.006 m
+/// thick, 0.06 m high, held at its top and bottom rows), no gravity, no walls.
+Scene<2> block_impact(bool barrier) {
+  const double dx = 0.002, h = 1.3 * dx;
+  Scene<2> s;
+  s.case_name = "block-impact";
+  s.bodies = {"water", "slab", "clamp"};
+  s.spacing = dx;
+  s.fluid = {1000.0, std::sqrt(2e6 / 1000.0), 1e-3};
+  s.solid = {1100.0, 2e7, 4.27e6};
+  s.options.smoothing_length = h;
+  s.options.alpha = 0.1;
+  s.options.neighbor_skin = 0.2 * h;
+  s.terms = {Term::continuity,        Term::pressure_force,     Term::laminar_viscosity, Term::artificial_viscosity,
+             Term::xsph,              Term::free_surface,       Term::velocity_gradient, Term::jaumann_stress_rate,
+             Term::solid_stress_force, Term::artificial_stress};
+  const Vec<2> origin(0.5 * dx, 0.5 * dx);
+  add_block<2>(s.particles, {-0.024, 0.01}, {-0.004, 0.05}, dx, 1000.0 * dx * dx, [](const Vec<2>&) { return 1000.0; },
+               Kind::fluid, 0, origin);
+  for (auto& v : s.particles.velocity) v = Vec<2>(3.0, 0.0);
+  s.solid_begin = s.particles.size();
+  const long cols = 3, rows = 30, held = 2;
+  auto slab = [&](long col, long row) { return Vec<2>((Real(col) + 0.5) * dx, (Real(row) + 0.5) * dx); };
+  std::vector<Index> face;
+  for (long row = held; row < rows - held; ++row)
+    for (long col = 0; col < cols; ++col) {
+      const Index i = s.particles.add(slab(col, row), 1100.0 * dx * dx, 1100.0, Kind::solid, 1);
+      if (col == 0) face.push_back(i);
+    }
+  s.clamp_begin = s.particles.size();
+  for (long row = 0; row < rows; ++row)
+    if (row < held || row >= rows - held)
+      for (long col = 0; col < cols; ++col) s.particles.add(slab(col, row), 1100.0 * dx * dx, 1100.0, Kind::solid, 2);
+  s.n_moving = s.particles.size();
+  s.interface_chains = {face};  // walked upwards, the slab on the right: normals towards -x
+  s.domain_min = Vec<2>(-0.1, -0.1);
+  s.domain_max = Vec<2>(0.1, 0.16);
+  if (barrier) {
+    s.terms.insert(Term::barrier_force);
+    s.solid_options.barrier_step = 3e-6 * std::max(1.0, barrier_gain(s));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a fluid block thrown at an elastic wall stays out of it", "[validation][fsi]") {
+  for (bool barrier : {true, false}) {
+    INFO("barrier force " << (barrier ? "on" : "off"));
+    const Scene<2> s = block_impact(barrier);
+    SphRhs<2> rhs(s);
+    std::vector<Real> y(rhs.size());
+    rhs.initial_state(y.data());
+    IntegratorSettings settings;
+    settings.fixed_step = 3e-6;
+    auto integrator = make_integrator(settings);
+    integrator->initialize(rhs, 0.0, y.data());
+    Real worst = 0.0, nearest = 1.0, slab_push = 0.0;
+    for (int k = 1; k <= 40; ++k) {  // 0.02 s: the block arrives at ~1.5 ms and splashes
+      integrator->advance_to(5e-4 * k);
+      rhs.unpack(y.data());
+      const ProbeContext<2> c{s, integrator->time(), rhs.positions(), rhs.velocities(), y.data() + rhs.layout().density_offset(),
+                              rhs.pressures(), rhs.deviatoric_stresses()};
+      worst = std::max(worst, penetrations(c));
+      for (Index i = 0; i < s.solid_begin; ++i) nearest = std::min(nearest, -rhs.positions()[i][0]);
+      for (Index i = s.solid_begin; i < s.clamp_begin; ++i)
+        slab_push = std::max(slab_push, rhs.positions()[i][0] - s.particles.position[i][0]);
+    }
+    CHECK(nearest < 0.002);    // the water reached the slab (its face is at x = 0) ...
+    CHECK(slab_push > 1e-4);   // ... and bent it
+    CHECK(worst == 0.0);       // ... without a fluid particle inside it
+  }
+}
+
+// The CI-sized gate: fluid 2.5 mm, solid 1.25 mm (4 across), the paper's dt, to t = 0.085 s:
+// the experiment's first three samples (0, 0.044, 0.084 s). Tolerances: a quarter of the
+// experiment's displacement at 0.084 s in RMSE (34 mm in x, 9.6 mm in y), i.e. 8 mm and 2.5 mm;
+// measured 2.9 and 1.1 mm (docs/validation.md). A gate that does not move scores 21 and 5.6 mm.
+TEST_CASE("elastic gate at CI size tracks the early experimental points with no penetration", "[validation][fsi]") {
+  const auto r = run_case("elastic-gate",
+                          {{"dx", "0.0025"}, {"dx_solid", "0.00125"}, {"dx_fluid_far", "0.0025"}, {"t_end", "0.085"},
+                           {"frame_interval", "0.085"}},
+                          "elastic-gate-ci", 1);
+  REQUIRE(r["status"] == "completed");
+  const auto& res = r["results"];
+  CHECK(res["tip_ux_rmse_points"].get<int>() == 3);
+  CHECK(res["tip_ux_rmse"].get<double>() < 0.008);
+  CHECK(res["tip_uy_rmse"].get<double>() < 0.0025);
+  CHECK(res["penetrations_max"].get<double>() == 0.0);
+}
