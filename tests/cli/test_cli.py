@@ -241,6 +241,57 @@ class Output(unittest.TestCase):
             self.assertAlmostEqual(a, b, places=12)
 
 
+class Sweep(unittest.TestCase):
+    """Members in parallel, summary.csv, a failed member reported, a re-run resuming."""
+    PLATE = ["--set", "dx=0.005", "--set", "t_end=0.01", "--set", "frame_interval=0.01", "--no-plot"]
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="sphfsi-sweep-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def summary(self):
+        with open(os.path.join(self.tmp, "summary.csv")) as f:
+            return {row["member"]: row for row in csv.DictReader(f)}
+
+    def test_grid_runs_resumes_and_reports_failures(self):
+        # Two good members and one that diverges (a step far above the stability limit).
+        r = run("sweep", "oscillating-plate", "--grid", "alpha=1,0.5", "--grid", "dt=1e-5,2e-3", "--jobs", "2",
+                "--out", self.tmp, *self.PLATE)
+        self.assertEqual(r.returncode, 4, r.stderr)
+        rows = self.summary()
+        self.assertEqual(len(rows), 4)
+        self.assertEqual(rows["alpha=1+dt=1e-5"]["status"], "completed")
+        self.assertEqual(rows["alpha=0.5+dt=1e-5"]["status"], "completed")
+        self.assertTrue(rows["alpha=1+dt=2e-3"]["status"].startswith("failed"))
+        self.assertIn("FAILED", r.stderr)
+        self.assertGreater(float(rows["alpha=1+dt=1e-5"]["wall_time_s"]), 0.0)
+        # A re-run skips the completed members and retries the failed ones.
+        done = os.path.join(self.tmp, "alpha=1+dt=1e-5", "run.json")
+        stamp = os.stat(done).st_mtime_ns
+        os.remove(os.path.join(self.tmp, "alpha=0.5+dt=1e-5", "run.json"))  # as if interrupted
+        r = run("sweep", "oscillating-plate", "--grid", "alpha=1,0.5", "--grid", "dt=1e-5,2e-3", "--jobs", "2",
+                "--out", self.tmp, *self.PLATE)
+        self.assertEqual(r.returncode, 4, r.stderr)
+        self.assertIn("alpha=1+dt=1e-5: completed before, skipped", r.stderr)
+        self.assertEqual(os.stat(done).st_mtime_ns, stamp)
+        self.assertEqual(self.summary()["alpha=0.5+dt=1e-5"]["status"], "completed")
+
+    def test_sweep_file_and_bad_member(self):
+        path = os.path.join(self.tmp, "s.toml")
+        with open(path, "w") as f:
+            f.write('case = "oscillating-plate"\n[set]\ndx = 0.005\nt_end = 0.005\n'
+                    '[[member]]\nname = "stiff"\nshear_modulus = 1e6\n[[member]]\nname = "soft"\nshear_modulus = 5e5\n')
+        r = run("sweep", path, "--out", os.path.join(self.tmp, "out"), "--no-plot")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.tmp, "out", "summary.csv")) as f:
+            self.assertEqual([row["member"] for row in csv.DictReader(f)], ["stiff", "soft"])
+        r = run("sweep", "oscillating-plate", "--grid", "alhpa=1,2", "--out", os.path.join(self.tmp, "bad"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("alhpa", r.stderr)
+
+
 class Commands(unittest.TestCase):
     def test_version_and_cases(self):
         v = run("--version")
