@@ -203,7 +203,8 @@ def plot_elastic_gate(run_dir, run, probes):
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     p = run["parameters"]
-    fig.suptitle(f"Elastic gate: free-end displacement ({run['integrator']['name']}, fluid {p.get('dx_fluid')}/{p.get('dx_fluid_far')} m, solid {p.get('dx_solid')} m)")
+    fig.suptitle(f"Elastic gate: free-end displacement ({run['integrator']['name']}, {run['particles']['total']} particles, dx {p['dx']} m; "
+                 f"dx_fluid {p.get('dx_fluid')}, dx_fluid_far {p.get('dx_fluid_far')}, dx_solid {p.get('dx_solid')})")
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "tip_displacement.png"), dpi=120)
     plt.close(fig)
