@@ -105,6 +105,15 @@ template <int D> std::function<Real(const ProbeContext<D>&)> discharge_probe(Rea
   };
 }
 
+void add_tip_probes(Scene<2>& s, const std::vector<Index>& tip) {
+  for (int axis : {0, 1})
+    s.probes.push_back({axis == 0 ? "tip_ux" : "tip_uy", [tip, axis](const ProbeContext<2>& c) {
+                          Real u = 0.0;
+                          for (Index i : tip) u += c.position[i][axis] - c.scene.particles.position[i][axis];
+                          return u / Real(tip.size());
+                        }});
+}
+
 template <int D> Real penetrations(const ProbeContext<D>& c) {
   const Scene<D>& s = c.scene;
   if (!s.has_solid() || !s.has_fluid()) return 0.0;

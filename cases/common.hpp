@@ -34,6 +34,9 @@ template <int D> std::function<Real(const ProbeContext<D>&)> water_level_probe(R
 /// Volume flux per unit width in +x through the section x = x_probe: the flux of the fluid in a
 /// slab 2 width wide around it, q = sum u_i V_i / (2 width) [m^2/s].
 template <int D> std::function<Real(const ProbeContext<D>&)> discharge_probe(Real x_probe, Real width);
+/// Probes tip_ux, tip_uy: the mean displacement of the `tip` particles from their initial
+/// positions [m].
+void add_tip_probes(Scene<2>& s, const std::vector<Index>& tip);
 /// Fluid particles inside the solid: those whose nearest solid particle (within the kernel
 /// support) is an interior one, or a surface one (colour gradient |grad c| > 0.3 / h) that the
 /// fluid particle lies behind, (x - x_b) . grad c_b > 0. Needs no interface list, so it checks

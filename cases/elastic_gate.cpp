@@ -144,12 +144,7 @@ Scene<2> build(const Parameters& p) {
   // Tip: the centre of the free end (the middle particle of the bottom row, or the two middle).
   std::vector<Index> tip = {gate_particle(n_cols / 2, 0)};
   if (n_cols % 2 == 0) tip.push_back(gate_particle(n_cols / 2 - 1, 0));
-  for (int axis : {0, 1})
-    s.probes.push_back({axis == 0 ? "tip_ux" : "tip_uy", [tip, axis](const ProbeContext<2>& c) {
-                          Real u = 0.0;
-                          for (Index i : tip) u += c.position[i][axis] - c.scene.particles.position[i][axis];
-                          return u / Real(tip.size());
-                        }});
+  add_tip_probes(s, tip);
   s.probes.push_back({"water_level_m", water_level_probe<2>(p.get_real("level_probe_x"), dx_c)});
   s.probes.push_back({"discharge_m2ps", discharge_probe<2>(x_gate + 0.5 * thickness, dx_f)});
   s.probes.push_back({"penetrations", [](const ProbeContext<2>& c) { return penetrations(c); }});

@@ -53,12 +53,7 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
     const Vec<2>& x = s.particles.position[i];
     if (std::abs(x[0] - (Real(nx) - 0.5) * dx) < 1e-9 && std::abs(x[1]) < 0.5 * dx + 1e-9) tip.push_back(i);
   }
-  for (int axis : {0, 1})
-    s.probes.push_back({axis == 0 ? "tip_ux" : "tip_uy", [tip, axis](const ProbeContext<2>& c) {
-                          Real u = 0.0;
-                          for (Index i : tip) u += c.position[i][axis] - c.scene.particles.position[i][axis];
-                          return u / Real(tip.size());
-                        }});
+  add_tip_probes(s, tip);
   s.probes.push_back({"kinetic_energy_J_per_m", [](const ProbeContext<2>& c) {
                         Real e = 0.0;
                         for (Index i = 0; i < c.scene.n_moving; ++i) e += 0.5 * c.scene.particles.mass[i] * c.velocity[i].squaredNorm();
