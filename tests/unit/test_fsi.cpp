@@ -123,6 +123,7 @@ TEST_CASE("interface normals: exact on a straight interface; colour normals agre
 
   // The elastic gate: Eq. 39-40 along its wetted surface against the colour gradient.
   const CaseInfo& gate = find_case("elastic-gate");
+  std::vector<Vec<2>> ordered;
   for (const char* normals : {"ordered", "colour"}) {
     Parameters p = case_parameters(gate);
     p.set("dx", "0.0025", "test");
@@ -134,7 +135,6 @@ TEST_CASE("interface normals: exact on a straight interface; colour normals agre
     std::vector<Real> y(rhs.size()), ydot(rhs.size());
     rhs.initial_state(y.data());
     rhs.rhs(0.0, y.data(), ydot.data());
-    static std::vector<Vec<2>> ordered;
     if (std::string(normals) == "ordered") {
       ordered = rhs.normals();
       continue;
