@@ -4,16 +4,13 @@
 //     = sigma/4 (2 - R)^3                1 <= R < 2,   R = r/h
 #include <numbers>
 
-#include "src/core/types.hpp"
+#include "src/kernels/radial_kernel.hpp"
 
 namespace sphfsi {
 
-template <int D> struct CubicSpline {
+template <int D> struct CubicSpline : RadialKernel<CubicSpline<D>> {
   static constexpr const char* name = "cubic";
-  Real h, inv_h, sigma;
-
-  explicit CubicSpline(Real smoothing_length)
-      : h(smoothing_length), inv_h(1.0 / smoothing_length), sigma(normalisation(smoothing_length)) {}
+  using RadialKernel<CubicSpline<D>>::RadialKernel;
 
   static Real normalisation(Real h) {
     if constexpr (D == 1) return 2.0 / (3.0 * h);
@@ -32,26 +29,6 @@ template <int D> struct CubicSpline {
     } else {
       w = dw_dR = 0.0;
     }
-  }
-  Real support() const { return 2.0 * h; }
-
-  /// W and dW/dr together (one pass over the branches), for the pair loop.
-  void evaluate(Real r, Real& W, Real& dW_dr) const {
-    Real w, dw;
-    shape(r * inv_h, w, dw);
-    W = sigma * w;
-    dW_dr = sigma * inv_h * dw;
-  }
-  Real value(Real r) const {
-    Real W, dW;
-    evaluate(r, W, dW);
-    return W;
-  }
-  /// dW/dr [1/m^(D+1)].
-  Real derivative(Real r) const {
-    Real W, dW;
-    evaluate(r, W, dW);
-    return dW;
   }
 };
 

@@ -4,17 +4,14 @@
 // An option to the cubic spline: no pairing instability at large neighbour counts.
 #include <numbers>
 
-#include "src/core/types.hpp"
+#include "src/kernels/radial_kernel.hpp"
 
 namespace sphfsi {
 
-template <int D> struct WendlandC2 {
+template <int D> struct WendlandC2 : RadialKernel<WendlandC2<D>> {
   static_assert(D == 2 || D == 3, "Wendland C2 is defined here for 2D and 3D");
   static constexpr const char* name = "wendland";
-  Real h, inv_h, sigma;
-
-  explicit WendlandC2(Real smoothing_length)
-      : h(smoothing_length), inv_h(1.0 / smoothing_length), sigma(normalisation(smoothing_length)) {}
+  using RadialKernel<WendlandC2<D>>::RadialKernel;
 
   static Real normalisation(Real h) {
     if constexpr (D == 2) return 7.0 / (4.0 * std::numbers::pi * h * h);
@@ -30,24 +27,6 @@ template <int D> struct WendlandC2 {
     const Real a3 = a * a * a;
     w = a3 * a * (2.0 * R + 1.0);
     dw_dR = -5.0 * R * a3;
-  }
-  Real support() const { return 2.0 * h; }
-
-  void evaluate(Real r, Real& W, Real& dW_dr) const {
-    Real w, dw;
-    shape(r * inv_h, w, dw);
-    W = sigma * w;
-    dW_dr = sigma * inv_h * dw;
-  }
-  Real value(Real r) const {
-    Real W, dW;
-    evaluate(r, W, dW);
-    return W;
-  }
-  Real derivative(Real r) const {
-    Real W, dW;
-    evaluate(r, W, dW);
-    return dW;
   }
 };
 
