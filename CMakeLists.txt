@@ -32,6 +32,7 @@ endif()
 add_library(sphfsi_lib STATIC
   src/scene/parameters.cpp
   src/io/hdf5_frames.cpp
+  src/io/checkpoint.cpp
   src/io/probes_csv.cpp
   src/io/run_record.cpp
   src/io/case_file.cpp
@@ -39,6 +40,7 @@ add_library(sphfsi_lib STATIC
   integrators/predictor_corrector.cpp
   integrators/arkode_erk.cpp
   integrators/integrator_factory.cpp
+  integrators/integrator_state.cpp
   cases/registry.cpp
   cases/common.cpp
   cases/hydrostatic_tank.cpp

@@ -14,6 +14,9 @@ void declare_common_parameters(Parameters& p) {
   p.real("t_end", 0.2, "s", "simulated end time", C::positive);
   p.real("frame_interval", 0.01, "s", "time between frames in frames.h5", C::positive);
   p.real("probe_interval", 0.001, "s", "time between rows of probes.csv", C::positive);
+  p.real_or_auto("checkpoint_interval", std::nullopt, "s", "simulated time between checkpoints (auto: 10 frame intervals; 0: only at the end)", C::non_negative);
+  p.real("checkpoint_minutes", 10.0, "min", "wall-clock time between checkpoints (0: none by the clock)", C::non_negative);
+  p.integer("checkpoint_keep", 3, "checkpoints kept in DIR/checkpoints (the newest)");
   p.text("integrator", "pc", "pc or erk:TABLE_NAME (an ARKode explicit Butcher table)");
   p.real("rtol", 1e-4, "", "relative tolerance of adaptive ERK runs", C::positive);
   p.real("atol", 1e-4, "", "absolute tolerance of adaptive ERK runs, in units of each field's scale (dx, sqrt(g H), rho0)", C::positive);

@@ -162,22 +162,44 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
   }
 }
 
-void ArkodeErk::advance_to(double t_out) {
+bool ArkodeErk::advance_to(double t_out, const StopRequest& stop) {
   Impl& m = *impl_;
   m.check(ERKStepSetStopTime(m.mem, t_out), "SetStopTime");
-  realtype t_reached = t_;
-  const int flag = ERKStepEvolve(m.mem, t_out, m.y, &t_reached, ARK_NORMAL);
-  if (flag < 0) {
-    long steps = 0;
-    ERKStepGetNumSteps(m.mem, &steps);
-    realtype t_cur = t_reached;
-    ERKStepGetCurrentTime(m.mem, &t_cur);
-    std::ostringstream msg;
-    msg << (m.failure ? *m.failure : m.last_error) << " (" << name() << " step " << steps + 1
-        << ", t = " << t_cur << " s)";
-    throw DivergenceError(msg.str());
+  // One step per call, so a stop request is seen between steps; with the stop time set ARKode
+  // lands on t_out exactly, as in its normal mode.
+  while (t_ < t_out) {
+    realtype t_reached = t_;
+    const int flag = ERKStepEvolve(m.mem, t_out, m.y, &t_reached, ARK_ONE_STEP);
+    if (flag < 0) {
+      long steps = 0;
+      ERKStepGetNumSteps(m.mem, &steps);
+      realtype t_cur = t_reached;
+      ERKStepGetCurrentTime(m.mem, &t_cur);
+      std::ostringstream msg;
+      msg << (m.failure ? *m.failure : m.last_error) << " (" << name() << " step " << resumed_stats_.steps + steps + 1
+          << ", t = " << t_cur << " s)";
+      throw DivergenceError(msg.str());
+    }
+    t_ = flag == ARK_TSTOP_RETURN ? t_out : t_reached;
+    if (t_ < t_out && stop && stop()) return false;
   }
-  t_ = t_out;
+  return true;
+}
+
+IntegratorState ArkodeErk::save() const {
+  IntegratorState s{{"t", t_}};
+  realtype h = 0.0;
+  if (impl_ && impl_->mem) ERKStepGetCurrentStep(impl_->mem, &h);
+  s["next_step"] = h;
+  save_stats(stats(), s);
+  return s;
+}
+
+void ArkodeErk::restore(OdeSystem& system, const IntegratorState& s, Real* y) {
+  initialize(system, s.at("t"), y);
+  resumed_stats_ = restore_stats(s);
+  if (settings_.fixed_step <= 0.0 && s.at("next_step") > 0.0)
+    impl_->check(ERKStepSetInitStep(impl_->mem, s.at("next_step")), "SetInitStep");
 }
 
 IntegratorStats ArkodeErk::stats() const {
@@ -193,6 +215,12 @@ IntegratorStats ArkodeErk::stats() const {
   realtype h = 0.0;
   ERKStepGetLastStep(mem, &h);
   s.last_step = h;
+  s.steps += resumed_stats_.steps;
+  s.attempts += resumed_stats_.attempts;
+  s.error_failures += resumed_stats_.error_failures;
+  s.stability_limited += resumed_stats_.stability_limited;
+  s.accuracy_limited += resumed_stats_.accuracy_limited;
+  s.rhs_evaluations += resumed_stats_.rhs_evaluations;
   return s;
 }
 

@@ -17,7 +17,12 @@ class ArkodeErk final : public Integrator {
   ArkodeErk& operator=(const ArkodeErk&) = delete;
 
   void initialize(OdeSystem& system, double t0, Real* y) override;
-  void advance_to(double t_out) override;
+  bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
+  /// The time, the step size ARKode would try next and the statistics. Not saved (ARKode has
+  /// no API for them): the error controller's history and the FSAL stage, so an adaptive run
+  /// resumed from a checkpoint takes slightly different steps; a fixed-step one does not.
+  IntegratorState save() const override;
+  void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
   double time() const override { return t_; }
   IntegratorStats stats() const override;
   std::string name() const override { return "erk:" + table_; }
@@ -40,6 +45,7 @@ class ArkodeErk final : public Integrator {
   int order_ = 0;
   bool fsal_stage_added_ = false;
   double t_ = 0.0;
+  IntegratorStats resumed_stats_;  // statistics before the checkpoint this run resumed from
   Impl* impl_ = nullptr;
 };
 

@@ -1,5 +1,7 @@
 #pragma once
 // What the run loop needs from a time integrator. Integrators see only an OdeSystem.
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -17,6 +19,13 @@ struct IntegratorStats {
   double last_step = 0.0;      // [s]
 };
 
+/// What a checkpoint keeps of an integrator beside the state vector: named numbers (times,
+/// step counts, step sizes, statistics).
+using IntegratorState = std::map<std::string, double>;
+
+/// Asked between steps; true ends advance_to early (an interrupted run).
+using StopRequest = std::function<bool()>;
+
 /// Settings common to every integrator, from the case parameters.
 struct IntegratorSettings {
   std::string spec = "pc";  // "pc" or "erk:TABLE_NAME"
@@ -30,16 +39,25 @@ class Integrator {
   virtual ~Integrator() = default;
   /// Starts from y at t0. The integrator keeps its own work vectors; y stays the caller's.
   virtual void initialize(OdeSystem& system, double t0, Real* y) = 0;
-  /// Advances y to exactly t_out (interpolating where the method steps past it).
-  /// Throws DivergenceError naming the step and time when it cannot.
-  virtual void advance_to(double t_out) = 0;
+  /// Advances y to exactly t_out, step by step; returns false if `stop` asked it to end after a
+  /// step before t_out (time() then tells where). Throws DivergenceError naming the step and
+  /// time when it cannot go on.
+  virtual bool advance_to(double t_out, const StopRequest& stop = nullptr) = 0;
   virtual double time() const = 0;
   virtual IntegratorStats stats() const = 0;
   virtual std::string name() const = 0;
   virtual int order() const = 0;
+  /// Everything besides y that the integrator needs to go on exactly as it would have.
+  virtual IntegratorState save() const = 0;
+  /// Instead of initialize(): continues from a checkpoint, y holding its state vector.
+  virtual void restore(OdeSystem& system, const IntegratorState& state, Real* y) = 0;
   /// Anything a reader of the run record should know about how the method ran.
   virtual std::string notes() const { return ""; }
 };
+
+/// The statistics as named numbers, and back (for save() and restore()).
+void save_stats(const IntegratorStats& stats, IntegratorState& state);
+IntegratorStats restore_stats(const IntegratorState& state);
 
 /// "pc" or "erk:NAME"; throws InputError for an unknown integrator or Butcher table.
 std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings);

@@ -25,7 +25,20 @@ void PredictorCorrector::step(double dt) {
   stats_.last_step = dt;
 }
 
-void PredictorCorrector::advance_to(double t_out) {
+IntegratorState PredictorCorrector::save() const {
+  IntegratorState s{{"t", t_}, {"t0", t0_}, {"fixed_steps_taken", double(fixed_steps_taken_)}};
+  save_stats(stats_, s);
+  return s;
+}
+
+void PredictorCorrector::restore(OdeSystem& system, const IntegratorState& s, Real* y) {
+  initialize(system, s.at("t0"), y);
+  t_ = s.at("t");
+  fixed_steps_taken_ = long(s.at("fixed_steps_taken"));
+  stats_ = restore_stats(s);
+}
+
+bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
   // Steps that land within this fraction of a step of t_out land on it.
   constexpr double land = 1e-9;
   while (t_ < t_out) {
@@ -53,7 +66,9 @@ void PredictorCorrector::advance_to(double t_out) {
     }
     if (on_lattice) ++fixed_steps_taken_;
     t_ = t_next;
+    if (t_ < t_out && stop && stop()) return false;
   }
+  return true;
 }
 
 }  // namespace sphfsi

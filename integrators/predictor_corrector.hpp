@@ -13,7 +13,9 @@ class PredictorCorrector final : public Integrator {
  public:
   explicit PredictorCorrector(double fixed_step) : fixed_step_(fixed_step) {}
   void initialize(OdeSystem& system, double t0, Real* y) override;
-  void advance_to(double t_out) override;
+  bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
+  IntegratorState save() const override;
+  void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
   double time() const override { return t_; }
   IntegratorStats stats() const override { return stats_; }
   std::string name() const override { return "pc"; }

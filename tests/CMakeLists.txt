@@ -20,3 +20,5 @@ catch_discover_tests(sphfsi_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 find_program(SPHFSI_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME cli COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:sphfsi>)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+# Checkpoints, --resume after SIGKILL and SIGINT, damaged checkpoints, a full disk, 1 vs 2 threads.
+add_test(NAME restart COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.py $<TARGET_FILE:sphfsi>)

@@ -1,6 +1,7 @@
 // sphfsi: the command line.
 //   sphfsi run CASE|FILE.toml [--out DIR] [--set key=value ...] [--integrator pc|erk:NAME]
 //              [--threads N] [--quiet] [--overwrite] [--no-plot]
+//   sphfsi run --resume DIR [--set t_end=...] [--threads N] [--quiet] [--no-plot]
 //   sphfsi sweep CASE|FILE.toml|PRESET [--grid key=v1,v2,...] [--set key=value ...] [--out DIR]
 //                [--jobs N] [--threads N] [--no-plot]
 //   sphfsi cases [--parameters]
@@ -44,8 +45,9 @@ int main(int argc, char** argv) {
   RunOptions run;
   std::vector<std::string> sets;
   auto* run_cmd = app.add_subcommand("run", "run a built-in case or a TOML case file");
-  run_cmd->add_option("case", run.case_or_file, "case name (see `sphfsi cases`) or FILE.toml")->required();
+  run_cmd->add_option("case", run.case_or_file, "case name (see `sphfsi cases`) or FILE.toml");
   run_cmd->add_option("--out", run.out_dir, "output folder (default runs/CASE)");
+  run_cmd->add_option("--resume", run.resume_dir, "continue the run in DIR from its last good checkpoint");
   run_cmd->add_option("--set", sets, "override a parameter: key=value (repeatable)")->take_all();
   run_cmd->add_option("--integrator", run.integrator, "pc or erk:TABLE_NAME");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads")->check(CLI::PositiveNumber);

@@ -14,6 +14,7 @@
 #include "integrators/integrator.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/app/runner.hpp"
+#include "src/io/checkpoint.hpp"
 #include "src/io/hdf5_frames.hpp"
 #include "src/io/probes_csv.hpp"
 #include "src/io/run_record.hpp"
@@ -79,6 +80,10 @@ template <int D> int run_scene(const RunSetup& setup) {
   std::vector<Real> y(rhs.size());
   rhs.initial_state(y.data());
   const std::string dir = o.out_dir;
+  const Checkpoint* resumed = setup.checkpoint ? &*setup.checkpoint : nullptr;
+  if (resumed && resumed->state.size() != y.size())
+    throw InputError("the checkpoint holds " + std::to_string(resumed->state.size()) + " state values, this scene " +
+                     std::to_string(y.size()) + ": not the same run");
 
   // The run record: everything needed to reproduce the run, rewritten as the run goes.
   nlohmann::json record;
@@ -104,6 +109,10 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["sound_speed_mps"] = scene.fluid.sound_speed;
   if (scene.has_solid()) record["solid_wave_speed_mps"] = scene.solid.wave_speed();
   if (scene.has(Term::barrier_force)) record["barrier_step_s"] = scene.solid_options.barrier_step;
+  // Totals over every part of a resumed run.
+  nlohmann::json earlier = resumed ? resumed->record.at("counters") : nlohmann::json{{"wall_time_s", 0.0}, {"rhs_seconds", 0.0}, {"rhs_calls", 0}, {"neighbor_builds", 0}, {"resumed_at_s", nlohmann::json::array()}};
+  if (resumed) earlier["resumed_at_s"].push_back(resumed->record.at("time_s"));
+  if (resumed) record["resumed_at_s"] = earlier["resumed_at_s"];
   record["status"] = "running";
   write_json_atomic(dir + "/run.json", record);
 
@@ -112,9 +121,18 @@ template <int D> int run_scene(const RunSetup& setup) {
   ProbeTable table;
   table.names = names;
   ProbeWriter probes;
-  probes.open(dir + "/probes.csv", names);
   FrameWriter frames;
-  frames.open(dir);
+  if (resumed) {
+    probes.resume(dir + "/probes.csv", names, resumed->probe_times.size());
+    table.time = resumed->probe_times;
+    for (std::size_t k = 0; k < table.time.size(); ++k)
+      table.rows.emplace_back(resumed->probe_values.begin() + long(k * names.size()),
+                              resumed->probe_values.begin() + long((k + 1) * names.size()));
+    frames.resume(dir, resumed->frame_times, std::size_t(scene.particles.size()));
+  } else {
+    probes.open(dir + "/probes.csv", names);
+    frames.open(dir);
+  }
 
   auto write_outputs = [&](double t, bool probe, bool frame) {
     rhs.unpack(y.data());
@@ -171,26 +189,77 @@ template <int D> int run_scene(const RunSetup& setup) {
                            [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, a); }),
                events.end());
 
+  // Checkpoints at output times (so they never change the steps taken), every
+  // checkpoint_interval of simulated time or checkpoint_minutes of wall time, at the end and
+  // when interrupted.
+  const double checkpoint_interval = p.get_real_or_auto("checkpoint_interval").value_or(10.0 * p.get_real("frame_interval"));
+  const double checkpoint_seconds = 60.0 * p.get_real("checkpoint_minutes");
+  const int checkpoint_keep = int(p.get_integer("checkpoint_keep"));
+  long checkpoint_sequence = resumed ? resumed->sequence : 0;
+  double last_checkpoint_t = resumed ? resumed->record.at("time_s").get<double>() : 0.0;
+  auto last_checkpoint_wall = clock::now();
+  auto counters = [&] {
+    nlohmann::json c = earlier;
+    c["wall_time_s"] = earlier["wall_time_s"].get<double>() + std::chrono::duration<double>(clock::now() - wall_start).count();
+    c["rhs_seconds"] = earlier["rhs_seconds"].get<double>() + rhs.seconds();
+    c["rhs_calls"] = earlier["rhs_calls"].get<long>() + long(rhs.evaluations());
+    c["neighbor_builds"] = earlier["neighbor_builds"].get<long>() + long(rhs.neighbor_builds());
+    return c;
+  };
+  auto write_checkpoint_now = [&](double t_now) {
+    Checkpoint c;
+    c.sequence = ++checkpoint_sequence;
+    c.record = {{"case", scene.case_name}, {"parameters", p.to_json()}, {"time_s", t_now},
+                {"integrator", integrator->save()}, {"counters", counters()}};
+    c.state = y;
+    c.frame_times = frames.times();
+    c.probe_times = table.time;
+    for (const auto& row : table.rows) c.probe_values.insert(c.probe_values.end(), row.begin(), row.end());
+    write_checkpoint(dir, c, checkpoint_keep);
+    last_checkpoint_t = t_now;
+    last_checkpoint_wall = clock::now();
+  };
+  auto checkpoint_due = [&](double t_now) {
+    const double wall = std::chrono::duration<double>(clock::now() - last_checkpoint_wall).count();
+    return (checkpoint_interval > 0.0 && t_now >= last_checkpoint_t + checkpoint_interval * (1.0 - 1e-9)) ||
+           (checkpoint_seconds > 0.0 && wall >= checkpoint_seconds) || t_now >= t_end * (1.0 - 1e-12);
+  };
+
   const bool progress = !o.quiet && isatty(STDERR_FILENO);
   detail::InterruptGuard interrupt_guard;
+  const StopRequest interrupted = [] { return detail::InterruptGuard::signal() != 0; };
   std::string status = "completed";
   int exit_code = 0;
-  double t = 0.0;
+  double t = resumed ? last_checkpoint_t : 0.0;
   auto last_progress = clock::now();
   try {
-    integrator->initialize(rhs, 0.0, y.data());
-    write_outputs(0.0, true, true);
     std::size_t next_frame = 0, next_probe = 0;
+    if (resumed) {
+      std::copy(resumed->state.begin(), resumed->state.end(), y.begin());
+      integrator->restore(rhs, resumed->record.at("integrator").get<IntegratorState>(), y.data());
+      const double done = t * (1.0 + 1e-12) + 1e-300;  // output times up to the checkpoint are written
+      while (next_frame < frame_times.size() && frame_times[next_frame] <= done) ++next_frame;
+      while (next_probe < probe_times.size() && probe_times[next_probe] <= done) ++next_probe;
+    } else {
+      integrator->initialize(rhs, 0.0, y.data());
+      write_outputs(0.0, true, true);
+      write_checkpoint_now(0.0);  // a run killed at any moment can be resumed
+    }
     for (double t_event : events) {
-      integrator->advance_to(t_event);
-      t = t_event;
-      const bool frame = detail::due(frame_times, next_frame, t), probe = detail::due(probe_times, next_probe, t);
-      write_outputs(t, probe, frame);
+      if (t_event <= t * (1.0 + 1e-12)) continue;
+      if (!integrator->advance_to(t_event, interrupted)) t = integrator->time();  // stopped between steps
+      else {
+        t = t_event;
+        const bool frame = detail::due(frame_times, next_frame, t), probe = detail::due(probe_times, next_probe, t);
+        write_outputs(t, probe, frame);
+      }
       if (detail::InterruptGuard::signal() != 0) {
         status = "interrupted";
         exit_code = 128 + detail::InterruptGuard::signal();
+        write_checkpoint_now(t);
         break;
       }
+      if (checkpoint_due(t)) write_checkpoint_now(t);
       if (progress && std::chrono::duration<double>(clock::now() - last_progress).count() > 0.5) {
         last_progress = clock::now();
         const double wall = std::chrono::duration<double>(clock::now() - wall_start).count();
@@ -209,9 +278,9 @@ template <int D> int run_scene(const RunSetup& setup) {
     exit_code = 1;
   }
   if (progress) std::fprintf(stderr, "\n");
-  frames.close();
 
-  const double wall = std::chrono::duration<double>(clock::now() - wall_start).count();
+  const nlohmann::json totals = counters();
+  const double wall = totals["wall_time_s"].get<double>();
   const IntegratorStats stats = integrator->stats();
   record["status"] = status;
   record["simulated_time_s"] = t;
@@ -219,10 +288,11 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["frames"] = frames.frames_written();
   record["wall_time_s"] = wall;
   record["integrator"]["statistics"] = detail::stats_json(stats);
-  record["integrator"]["statistics"]["rhs_seconds"] = rhs.seconds();
-  record["integrator"]["statistics"]["integrator_seconds"] = std::max(0.0, wall - rhs.seconds());
-  record["integrator"]["statistics"]["rhs_calls_total"] = rhs.evaluations();
-  record["neighbor_list"] = {{"builds", rhs.neighbor_builds()}, {"pairs", rhs.neighbor_pairs()}};
+  record["integrator"]["statistics"]["rhs_seconds"] = totals["rhs_seconds"];
+  record["integrator"]["statistics"]["integrator_seconds"] = std::max(0.0, wall - totals["rhs_seconds"].get<double>());
+  record["integrator"]["statistics"]["rhs_calls_total"] = totals["rhs_calls"];
+  record["neighbor_list"] = {{"builds", totals["neighbor_builds"]}, {"pairs", rhs.neighbor_pairs()}};
+  record["checkpoints"] = checkpoint_files(dir).size();
   record["particle_steps_per_second"] = wall > 0 ? double(scene.n_moving) * double(stats.steps) / wall : 0.0;
   if (!table.rows.empty()) {
     try {
@@ -233,7 +303,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   }
   write_json_atomic(dir + "/run.json", record);
   if (status == "interrupted") {
-    std::cerr << "sphfsi: interrupted at t = " << t << " s; frames, probes and run.json so far are in " << dir << "\n";
+    std::cerr << "sphfsi: interrupted at t = " << t << " s; the run so far is in " << dir
+              << " (continue it with: sphfsi run --resume " << dir << ")\n";
     return exit_code;
   }
   if (exit_code != 0) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 
 #include "src/app/run_scene.hpp"
 #include "src/io/case_file.hpp"
@@ -14,9 +15,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+void check_writable(const std::string& dir) {
+  const fs::path probe = fs::path(dir) / ".write-test";
+  std::error_code ec;
+  if (!std::ofstream(probe)) throw InputError("output folder " + dir + " is not writable");
+  fs::remove(probe, ec);
+}
+
 /// Refuses a folder that holds another run unless --overwrite; then clears our files in it.
 void prepare_output(const std::string& dir, bool overwrite) {
-  const char* ours[] = {"run.json", "probes.csv", "frames.h5", "frames.xdmf"};
+  const char* ours[] = {"run.json", "probes.csv", "frames.h5", "frames.xdmf", "frames", "checkpoints"};
   if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError("output path " + dir + " is not a folder");
   bool holds_run = false;
   for (const char* f : ours) holds_run = holds_run || fs::exists(fs::path(dir) / f);
@@ -25,19 +33,73 @@ void prepare_output(const std::string& dir, bool overwrite) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError("cannot create output folder " + dir + ": " + ec.message());
-  for (const char* f : ours) fs::remove(fs::path(dir) / f, ec);
+  for (const char* f : ours) fs::remove_all(fs::path(dir) / f, ec);
   for (const auto& entry : fs::directory_iterator(dir))
     if (entry.path().extension() == ".png") fs::remove(entry.path(), ec);
-  // Fail now, not after the run, if the folder cannot be written.
-  const fs::path probe = fs::path(dir) / ".write-test";
-  if (!std::ofstream(probe)) throw InputError("output folder " + dir + " is not writable");
-  fs::remove(probe, ec);
+  check_writable(dir);  // fail now, not after the run
+}
+
+int dispatch(const RunSetup& setup) {
+  const long dim = setup.parameters.get_integer("dim");
+  if (dim == 2) return run_scene<2>(setup);
+  if (dim == 3) {
+    if (!setup.info->build_3d) throw InputError("case '" + setup.info->name + "' runs in 2D only (dim = 2)");
+    return run_scene<3>(setup);
+  }
+  throw InputError("dim = " + std::to_string(dim) + ": must be 2 or 3");
+}
+
+/// `sphfsi run --resume DIR`: the run's own parameters from its newest good checkpoint, with
+/// only the keys that may change overridden.
+int resume_command(const RunOptions& o) {
+  const std::string& dir = o.resume_dir;
+  if (!o.out_dir.empty() || !o.case_or_file.empty())
+    throw InputError("--resume DIR continues the run in DIR: give no case and no --out");
+  if (!fs::is_directory(dir)) throw InputError("--resume " + dir + ": no such folder");
+  std::vector<std::string> warnings;
+  RunSetup setup{nullptr, {}, o, read_latest_checkpoint(dir, warnings)};
+  for (const auto& w : warnings) std::cerr << "sphfsi: warning: " << w << "\n";
+  if (!setup.checkpoint) throw InputError("--resume " + dir + ": no usable checkpoint in " + dir + "/checkpoints");
+  const nlohmann::json& saved = setup.checkpoint->record;
+  setup.info = &find_case(saved.at("case").get<std::string>());
+  setup.parameters = case_parameters(*setup.info);
+  setup.parameters.set_from_json(saved.at("parameters"), "checkpoint");
+
+  static const std::set<std::string> may_change = {"t_end", "checkpoint_interval", "checkpoint_minutes", "checkpoint_keep"};
+  auto sets = o.sets;
+  if (!o.integrator.empty()) sets.emplace_back("integrator", o.integrator);
+  for (const auto& [k, v] : sets) {
+    Parameters changed = setup.parameters;
+    changed.set(k, v, "--set");
+    const nlohmann::json before = setup.parameters.to_json()[k];
+    if (changed.to_json()[k] != before && !may_change.count(k))
+      throw InputError("--resume: " + k + " = " + v + " differs from the run being resumed (" + before.dump() +
+                       "); only t_end, checkpoint_interval, checkpoint_minutes and checkpoint_keep may change");
+    setup.parameters = changed;
+  }
+  const double t_saved = saved.at("time_s").get<double>(), t_end = setup.parameters.get_real("t_end");
+  if (t_end < t_saved * (1.0 - 1e-12))
+    throw InputError("--resume: t_end = " + std::to_string(t_end) + " s is before the checkpoint at " + std::to_string(t_saved) + " s");
+  std::string status;
+  try {
+    status = nlohmann::json::parse(std::ifstream(fs::path(dir) / "run.json")).value("status", "");
+  } catch (const std::exception&) {
+  }
+  if (t_saved >= t_end * (1.0 - 1e-12) && status == "completed") {
+    std::cerr << "sphfsi: " << dir << ": the run completed at t = " << t_saved << " s; nothing to resume\n";
+    return 0;
+  }
+  check_writable(dir);
+  setup.options.out_dir = dir;
+  return dispatch(setup);
 }
 
 }  // namespace
 
 int run_command(const RunOptions& o) {
-  RunSetup setup{nullptr, {}, o};
+  if (!o.resume_dir.empty()) return resume_command(o);
+  if (o.case_or_file.empty()) throw InputError("run: give a case name or FILE.toml (or --resume DIR)");
+  RunSetup setup{nullptr, {}, o, std::nullopt};
   std::vector<std::pair<std::string, std::string>> settings;
   const bool is_file = o.case_or_file.size() > 5 && o.case_or_file.ends_with(".toml");
   std::string case_name = o.case_or_file;
@@ -53,14 +115,7 @@ int run_command(const RunOptions& o) {
   if (!o.integrator.empty()) setup.parameters.set("integrator", o.integrator, "--integrator");
   if (setup.options.out_dir.empty()) setup.options.out_dir = "runs/" + case_name;
   prepare_output(setup.options.out_dir, o.overwrite);
-
-  const long dim = setup.parameters.get_integer("dim");
-  if (dim == 2) return run_scene<2>(setup);
-  if (dim == 3) {
-    if (!setup.info->build_3d) throw InputError("case '" + case_name + "' runs in 2D only (dim = 2)");
-    return run_scene<3>(setup);
-  }
-  throw InputError("dim = " + std::to_string(dim) + ": must be 2 or 3");
+  return dispatch(setup);
 }
 
 }  // namespace sphfsi

@@ -1,16 +1,19 @@
 #pragma once
 // `sphfsi run`: from a case (or case file) and overrides to a finished run folder.
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "cases/registry.hpp"
+#include "src/io/checkpoint.hpp"
 
 namespace sphfsi {
 
 struct RunOptions {
   std::string case_or_file;                                  // built-in case name or FILE.toml
   std::string out_dir;                                       // default runs/CASE
+  std::string resume_dir;                                    // --resume DIR: continue that run
   std::vector<std::pair<std::string, std::string>> sets;     // --set key=value, in order
   std::string integrator;                                    // --integrator (overrides the case file)
   int threads = 0;                                           // 0: OpenMP's default
@@ -19,7 +22,8 @@ struct RunOptions {
   bool plot = true;
 };
 
-/// Exit codes: 0 completed, 2 bad input, 3 the run diverged.
+/// Exit codes: 0 completed (or nothing left to resume), 1 a failed write or other error, 2 bad
+/// input, 3 the run diverged, 130/143 interrupted by SIGINT/SIGTERM.
 int run_command(const RunOptions& options);
 
 /// What a run hands the dimension-specific driver.
@@ -27,6 +31,7 @@ struct RunSetup {
   const CaseInfo* info;
   Parameters parameters;
   RunOptions options;
+  std::optional<Checkpoint> checkpoint;  // set when resuming
 };
 template <int D> int run_scene(const RunSetup& setup);
 

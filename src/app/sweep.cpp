@@ -18,6 +18,7 @@
 
 #include "cases/registry.hpp"
 #include "src/io/case_file.hpp"
+#include "src/io/checkpoint.hpp"
 #include "src/io/run_record.hpp"
 
 extern char** environ;
@@ -77,19 +78,26 @@ std::pair<int, int> mpi_rank_and_size() {
   return {0, 1};
 }
 
-/// Starts `sphfsi run` for one member; its output goes to DIR/NAME/run.log.
+/// Starts `sphfsi run` for one member; its output goes to DIR/NAME/run.log. A member that an
+/// earlier sweep left interrupted (or killed: status still `running`) with a checkpoint is
+/// resumed from it.
 pid_t start_member(const std::string& self, const SweepPlan& plan, const SweepMember& m, const fs::path& dir, int threads) {
-  std::vector<std::string> args = {self, "run", plan.case_name, "--out", dir.string(), "--quiet", "--no-plot",
-                                   "--overwrite", "--threads", std::to_string(threads)};
-  for (const auto* settings : {&plan.common, &m.settings})
-    for (const auto& [k, v] : *settings) args.insert(args.end(), {"--set", k + "=" + v});
+  const std::string status = member_status(dir);
+  const bool resume = (status == "interrupted" || status == "running") && !checkpoint_files(dir.string()).empty();
+  std::vector<std::string> args = {self, "run"};
+  if (resume) args.insert(args.end(), {"--resume", dir.string()});
+  else args.insert(args.end(), {plan.case_name, "--out", dir.string(), "--overwrite"});
+  args.insert(args.end(), {"--quiet", "--no-plot", "--threads", std::to_string(threads)});
+  if (!resume)  // a resumed run keeps the parameters it was started with
+    for (const auto* settings : {&plan.common, &m.settings})
+      for (const auto& [k, v] : *settings) args.insert(args.end(), {"--set", k + "=" + v});
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   const std::string log = (dir / "run.log").string();
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | (resume ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = 0;
   const int err = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ);

@@ -1,9 +1,11 @@
 #pragma once
-// frames.h5: one group per frame (/frames/000000, ...), attribute `time`, datasets position and
-// velocity (N x 3, z = 0 in 2D), pressure, density, mass, body, kind, displacement (N x 3, from
-// the initial position), deviatoric_stress (N x 6, Voigt xx yy zz xy yz xz) and von_mises; plus frames.xdmf so ParaView
-// opens the series. The file is flushed after every frame and the XDMF index is replaced
-// atomically, so a run that stops keeps every frame written so far.
+// Frames, crash-safe: each frame is its own file frames/NNNNNN.h5 (attribute `time`, datasets
+// position and velocity (N x 3, z = 0 in 2D), pressure, density, mass, body, kind, displacement
+// (N x 3, from the initial position), deviatoric_stress (N x 6, Voigt xx yy zz xy yz xz) and
+// von_mises), written to a temporary name and renamed when complete. frames.h5 indexes them:
+// /frames/NNNNNN is an HDF5 external link to frames/NNNNNN.h5, so readers see one file; it and
+// frames.xdmf (ParaView) are replaced atomically after every frame. A process killed at any
+// instant leaves every frame written before intact and readable.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,20 +24,19 @@ struct FrameData {
 
 class FrameWriter {
  public:
-  FrameWriter() = default;
-  ~FrameWriter();
-  FrameWriter(const FrameWriter&) = delete;
-  FrameWriter& operator=(const FrameWriter&) = delete;
-
+  /// A new series in `directory` (frames/ is created; frame files already there are replaced).
   void open(const std::string& directory);
+  /// Continues a series of which the first frame_times.size() frames (each with `count`
+  /// particles) are kept; later frame files, left by an interrupted run, are removed.
+  void resume(const std::string& directory, const std::vector<double>& frame_times, std::size_t count);
   void write(const FrameData& frame);
-  void close();
   int frames_written() const { return int(times_.size()); }
+  const std::vector<double>& times() const { return times_; }
 
  private:
+  void write_index() const;
   void write_xdmf() const;
   std::string directory_;
-  long long file_ = -1;  // hid_t
   std::vector<double> times_;
   std::vector<std::size_t> counts_;
 };

@@ -19,6 +19,9 @@ struct ProbeTable {
 class ProbeWriter {
  public:
   void open(const std::string& path, const std::vector<std::string>& names);
+  /// Continues a file of which the header and the first `rows` rows are kept: rows after them,
+  /// written by an interrupted run after its last checkpoint, are dropped (so none is doubled).
+  void resume(const std::string& path, const std::vector<std::string>& names, std::size_t rows);
   void write(double t, const std::vector<double>& values);
 
  private:

@@ -131,6 +131,14 @@ void Parameters::set(const std::string& name, const std::string& value, const st
   e.changed = true;
 }
 
+void Parameters::set_from_json(const nlohmann::json& values, const std::string& source) {
+  for (const auto& [name, v] : values.items()) {
+    // Numbers as JSON writes them (shortest text that reads back to the same double).
+    const std::string text = v.is_string() ? v.get<std::string>() : v.is_boolean() ? (v.get<bool>() ? "true" : "false") : v.dump();
+    set(name, text, source);
+  }
+}
+
 double Parameters::get_real(const std::string& name) const { return entry(name).number; }
 std::optional<double> Parameters::get_real_or_auto(const std::string& name) const {
   const Entry& e = entry(name);

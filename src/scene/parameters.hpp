@@ -43,6 +43,8 @@ class Parameters {
   /// Sets from the textual form (as in --set key=value); `source` names where it came from.
   void set(const std::string& name, const std::string& value, const std::string& source);
   bool has(const std::string& name) const { return index_.count(name) > 0; }
+  /// Sets every key of a record written by to_json() (a resumed run's parameters).
+  void set_from_json(const nlohmann::json& values, const std::string& source);
 
   double get_real(const std::string& name) const;
   std::optional<double> get_real_or_auto(const std::string& name) const;

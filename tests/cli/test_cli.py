@@ -224,9 +224,9 @@ class Output(unittest.TestCase):
         grids = tree.findall(".//Grid[@GridType='Uniform']")
         self.assertEqual(len(grids), 4)
         import h5py
-        with h5py.File(os.path.join(self.out, "frames.h5"), "r") as f:
-            for item in tree.iter("DataItem"):
-                path = item.text.split(":", 1)[1]
+        for item in tree.iter("DataItem"):  # each item names a frame file and a dataset in it
+            file, path = item.text.split(":", 1)
+            with h5py.File(os.path.join(self.out, file), "r") as f:
                 self.assertIn(path, f)
                 self.assertEqual(" ".join(str(s) for s in f[path].shape), item.get("Dimensions"))
 

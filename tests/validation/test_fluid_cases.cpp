@@ -73,7 +73,11 @@ TEST_CASE("1 and 2 threads give identical output", "[regression]") {
   using sphfsi::testing::read_file;
   using sphfsi::testing::run_folder;
   CHECK(read_file(run_folder("threads-1") + "/probes.csv") == read_file(run_folder("threads-2") + "/probes.csv"));
-  CHECK(read_file(run_folder("threads-1") + "/frames.h5") == read_file(run_folder("threads-2") + "/frames.h5"));
+  for (const char* frame : {"/frames/000000.h5", "/frames/000001.h5"}) {
+    const std::string one = read_file(run_folder("threads-1") + frame);
+    CHECK(!one.empty());
+    CHECK(one == read_file(run_folder("threads-2") + frame));
+  }
 }
 
 TEST_CASE("a diverging run stops with status failed and keeps its frames", "[regression]") {
