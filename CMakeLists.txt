@@ -11,6 +11,8 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(SPHFSI_NATIVE "Optimise for the build machine's processor (-march=native)" OFF)
 option(SPHFSI_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SPHFSI_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPHFSI_FUZZ "Also build the libFuzzer target fuzz_case_input (needs clang)" OFF)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -26,6 +28,11 @@ target_compile_options(sphfsi_warnings INTERFACE -Wall -Wextra -Wpedantic
   -fno-math-errno)
 if(SPHFSI_NATIVE)
   target_compile_options(sphfsi_warnings INTERFACE -march=native)
+endif()
+if(SPHFSI_SANITIZE)
+  set(sphfsi_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_compile_options(sphfsi_warnings INTERFACE ${sphfsi_sanitizers})
+  target_link_options(sphfsi_warnings INTERFACE ${sphfsi_sanitizers})
 endif()
 
 # The solver library: everything but main(); the executable and the tests link it.

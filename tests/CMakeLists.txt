@@ -22,3 +22,15 @@ add_test(NAME cli COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 # Checkpoints, --resume after SIGKILL and SIGINT, damaged checkpoints, a full disk, 1 vs 2 threads.
 add_test(NAME restart COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.py $<TARGET_FILE:sphfsi>)
+
+# Hostile input: the fuzz target over a corpus and deterministic mutations of it (bounded).
+add_executable(fuzz_corpus fuzz/corpus_driver.cpp fuzz/fuzz_case_input.cpp)
+target_link_libraries(fuzz_corpus PRIVATE sphfsi_lib)
+add_test(NAME fuzz_corpus COMMAND fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus 300)
+if(SPHFSI_FUZZ)
+  # The open-ended campaign: build/fuzz_case_input tests/fuzz/corpus -max_total_time=600
+  add_executable(fuzz_case_input fuzz/fuzz_case_input.cpp)
+  target_compile_options(fuzz_case_input PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_case_input PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_case_input PRIVATE sphfsi_lib)
+endif()

@@ -13,6 +13,7 @@
 #include "cases/registry.hpp"
 #include "src/app/runner.hpp"
 #include "src/app/sweep.hpp"
+#include "src/io/case_file.hpp"
 
 using namespace sphfsi;
 
@@ -27,12 +28,6 @@ void list_cases(bool with_parameters) {
       std::cout << "    " << e.name << " = " << p.value_string(e) << (e.unit.empty() ? "" : " [" + e.unit + "]")
                 << "  " << e.description << "\n";
   }
-}
-
-std::pair<std::string, std::string> split_setting(const std::string& s) {
-  const auto eq = s.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--set " + s + ": expected key=value");
-  return {s.substr(0, eq), s.substr(eq + 1)};
 }
 
 }  // namespace
@@ -76,7 +71,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << "sphfsi: " << e.what() << "\n";
+    std::cerr << "sphfsi: " << InputError::escape_controls(e.what()) << "\n";
     return 2;
   }
   try {
@@ -85,18 +80,18 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (sweep_cmd->parsed()) {
-      for (const auto& s : sweep_sets) sweep.sets.push_back(split_setting(s));
+      for (const auto& s : sweep_sets) sweep.sets.push_back(parse_setting(s));
       sweep.plot = !sweep_no_plot;
       return sweep_command(sweep, std::filesystem::read_symlink("/proc/self/exe").string());
     }
-    for (const auto& s : sets) run.sets.push_back(split_setting(s));
+    for (const auto& s : sets) run.sets.push_back(parse_setting(s));
     run.plot = !no_plot;
     return run_command(run);
   } catch (const InputError& e) {
     std::cerr << "sphfsi: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "sphfsi: error: " << e.what() << "\n";
+    std::cerr << "sphfsi: error: " << InputError::escape_controls(e.what()) << "\n";
     return 1;
   }
 }

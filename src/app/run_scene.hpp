@@ -60,6 +60,7 @@ template <int D> int run_scene(const RunSetup& setup) {
   const Parameters& p = setup.parameters;
   const RunOptions& o = setup.options;
   if (o.threads > 0) omp_set_num_threads(o.threads);
+  check_run_size(p);
 
   const Scene<D> scene = [&] {
     if constexpr (D == 2) return setup.info->build_2d(p);

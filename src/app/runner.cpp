@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <set>
+#include <sstream>
 
 #include "src/app/run_scene.hpp"
 #include "src/io/case_file.hpp"
@@ -96,6 +97,17 @@ int resume_command(const RunOptions& o) {
 
 }  // namespace
 
+void check_run_size(const Parameters& p) {
+  const double t_end = p.get_real("t_end");
+  auto refuse = [](const std::string& key, double value, const char* what) {
+    std::ostringstream msg;
+    msg << key << " = " << value << " s gives more than " << what << " up to t_end";
+    throw InputError(msg.str());
+  };
+  for (const char* interval : {"frame_interval", "probe_interval"})
+    if (t_end / p.get_real(interval) > 1e7) refuse(interval, p.get_real(interval), "1e7 output times");
+  if (const auto dt = p.get_real_or_auto("dt"); dt && t_end / *dt > 1e11) refuse("dt", *dt, "1e11 steps");
+}
 int run_command(const RunOptions& o) {
   if (!o.resume_dir.empty()) return resume_command(o);
   if (o.case_or_file.empty()) throw InputError("run: give a case name or FILE.toml (or --resume DIR)");

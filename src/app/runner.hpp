@@ -26,6 +26,9 @@ struct RunOptions {
 /// input, 3 the run diverged, 130/143 interrupted by SIGINT/SIGTERM.
 int run_command(const RunOptions& options);
 
+/// Refuses output or step counts that no run could reach (a typo), before anything is built.
+void check_run_size(const Parameters& parameters);
+
 /// What a run hands the dimension-specific driver.
 struct RunSetup {
   const CaseInfo* info;

@@ -23,7 +23,22 @@ enum class Kind : std::uint8_t { fluid = 0, wall = 1, solid = 2 };
 
 /// Bad input from the user: the program prints the message and exits with code 2.
 struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  /// The message is printed as one line: control characters from the input (a newline in a
+  /// quoted TOML key, say) are shown escaped.
+  explicit InputError(const std::string& message) : std::runtime_error(escape_controls(message)) {}
+
+  static std::string escape_controls(const std::string& s) {
+    std::string out;
+    for (unsigned char c : s) {
+      if (c >= 0x20 && c != 0x7f) {
+        out += char(c);
+        continue;
+      }
+      static const char hex[] = "0123456789abcdef";
+      out += c == '\n' ? std::string("\\n") : std::string("\\x") + hex[c >> 4] + hex[c & 15];
+    }
+    return out;
+  }
 };
 
 /// A run that stopped being physical (NaN, particles leaving the domain, integrator failure):

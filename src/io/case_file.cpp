@@ -31,6 +31,12 @@ std::string toml_value_text(const toml::node& node, const std::string& where) {
   throw InputError(where + ": only numbers, booleans and strings are allowed");
 }
 
+std::pair<std::string, std::string> parse_setting(const std::string& s) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--set " + s + ": expected key=value");
+  return {s.substr(0, eq), s.substr(eq + 1)};
+}
+
 CaseFile parse_case_text(const std::string& text, const std::string& source) {
   const toml::table table = parse_toml(text, source);
   CaseFile file;

@@ -17,6 +17,9 @@ std::string toml_value_text(const toml::node& node, const std::string& where);
 /// The whole file; InputError if it cannot be read.
 std::string read_text_file(const std::string& path);
 
+/// `key=value` (a --set argument) split at the first '='; InputError without a key or '='.
+std::pair<std::string, std::string> parse_setting(const std::string& setting);
+
 struct CaseFile {
   std::string case_name;
   std::vector<std::pair<std::string, std::string>> settings;  // key, value as text

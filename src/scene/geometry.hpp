@@ -11,10 +11,19 @@
 
 namespace sphfsi {
 
+/// The most particles one block may hold: beyond it a spacing is a typo, not a run (and the
+/// 32-bit particle index would overflow).
+inline constexpr double max_block_particles = 1e8;
+
 /// Integer lattice coordinates of the points of [lo, hi] (inclusive, with round-off slack).
 template <int D> struct LatticeRange {
   std::array<long, D> first, last;
   LatticeRange(const Vec<D>& origin, const Vec<D>& lo, const Vec<D>& hi, Real dx) {
+    double points = 1.0;
+    for (int d = 0; d < D; ++d) points *= std::max(0.0, (hi[d] - lo[d]) / dx + 1.0);
+    if (!(points <= max_block_particles))
+      throw InputError("particle spacing " + std::to_string(dx) + " m gives " + std::to_string(points) +
+                       " particles in one block, more than sphfsi takes (1e8)");
     for (int d = 0; d < D; ++d) {
       first[d] = long(std::ceil((lo[d] - origin[d]) / dx - 1e-6));
       last[d] = long(std::floor((hi[d] - origin[d]) / dx + 1e-6));
