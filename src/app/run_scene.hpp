@@ -43,15 +43,6 @@ inline bool due(const std::vector<double>& times, std::size_t& next, double t) {
 nlohmann::json stats_json(const IntegratorStats& s);
 void run_plot_script(const std::string& dir, bool quiet);
 
-/// SIGINT/SIGTERM during a run: the run stops at the next output time, writes run.json with
-/// status `interrupted` and exits with 128 + the signal (130, 143). The handler restores the
-/// default action, so a second signal ends the process at once.
-class InterruptGuard {
- public:
-  InterruptGuard();
-  ~InterruptGuard();
-  static int signal();  // 0 while not interrupted
-};
 }  // namespace detail
 
 template <int D> int run_scene(const RunSetup& setup) {
@@ -227,8 +218,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   };
 
   const bool progress = !o.quiet && isatty(STDERR_FILENO);
-  detail::InterruptGuard interrupt_guard;
-  const StopRequest interrupted = [] { return detail::InterruptGuard::signal() != 0; };
+  InterruptGuard interrupt_guard;
+  const StopRequest interrupted = [] { return InterruptGuard::signal() != 0; };
   std::string status = "completed";
   int exit_code = 0;
   double t = resumed ? last_checkpoint_t : 0.0;
@@ -254,9 +245,9 @@ template <int D> int run_scene(const RunSetup& setup) {
         const bool frame = detail::due(frame_times, next_frame, t), probe = detail::due(probe_times, next_probe, t);
         write_outputs(t, probe, frame);
       }
-      if (detail::InterruptGuard::signal() != 0) {
+      if (InterruptGuard::signal() != 0) {
         status = "interrupted";
-        exit_code = 128 + detail::InterruptGuard::signal();
+        exit_code = 128 + InterruptGuard::signal();
         write_checkpoint_now(t);
         break;
       }

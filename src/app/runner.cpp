@@ -108,6 +108,25 @@ void check_run_size(const Parameters& p) {
     if (t_end / p.get_real(interval) > 1e7) refuse(interval, p.get_real(interval), "1e7 output times");
   if (const auto dt = p.get_real_or_auto("dt"); dt && t_end / *dt > 1e11) refuse("dt", *dt, "1e11 steps");
 }
+namespace {
+volatile std::sig_atomic_t received_signal = 0;
+extern "C" void on_interrupt(int sig) {
+  received_signal = sig;
+  std::signal(sig, SIG_DFL);  // a second one ends the process at once
+}
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  received_signal = 0;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+}
+InterruptGuard::~InterruptGuard() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+int InterruptGuard::signal() { return received_signal; }
+
 int run_command(const RunOptions& o) {
   if (!o.resume_dir.empty()) return resume_command(o);
   if (o.case_or_file.empty()) throw InputError("run: give a case name or FILE.toml (or --resume DIR)");
@@ -134,24 +153,6 @@ int run_command(const RunOptions& o) {
 
 namespace sphfsi::detail {
 
-namespace {
-volatile std::sig_atomic_t received_signal = 0;
-extern "C" void on_interrupt(int sig) {
-  received_signal = sig;
-  std::signal(sig, SIG_DFL);  // a second one ends the process at once
-}
-}  // namespace
-
-InterruptGuard::InterruptGuard() {
-  received_signal = 0;
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
-}
-InterruptGuard::~InterruptGuard() {
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
-int InterruptGuard::signal() { return received_signal; }
 
 nlohmann::json stats_json(const IntegratorStats& s) {
   return {{"steps", s.steps},

@@ -26,6 +26,16 @@ struct RunOptions {
 /// input, 3 the run diverged, 130/143 interrupted by SIGINT/SIGTERM.
 int run_command(const RunOptions& options);
 
+/// SIGINT/SIGTERM while a run or sweep is going: the handler only records the signal (the run
+/// stops after its current step and checkpoints; a sweep forwards it to its members) and
+/// restores the default action, so a second signal ends the process at once.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  static int signal();  // 0 while not interrupted
+};
+
 /// Refuses output or step counts that no run could reach (a typo), before anything is built.
 void check_run_size(const Parameters& parameters);
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <thread>
 
 #include "cases/registry.hpp"
+#include "src/app/runner.hpp"
 #include "src/io/case_file.hpp"
 #include "src/io/checkpoint.hpp"
 #include "src/io/run_record.hpp"
@@ -99,8 +101,15 @@ pid_t start_member(const std::string& self, const SweepPlan& plan, const SweepMe
   const std::string log = (dir / "run.log").string();
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | (resume ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  // Its own process group: a Ctrl-C on the terminal reaches the sweep only, which passes it on
+  // once (two would end a member before its checkpoint).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int err = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ);
+  const int err = posix_spawn(&pid, self.c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (err != 0) throw std::runtime_error("cannot start " + self + ": " + std::strerror(err));
   return pid;
@@ -276,26 +285,42 @@ int sweep_command(const SweepOptions& o, const std::string& self) {
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, failed = 0;
   const auto start = std::chrono::steady_clock::now();
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && int(running.size()) < jobs) {
+  InterruptGuard interrupt_guard;
+  bool forwarded = false;
+  while ((next < todo.size() && !forwarded) || !running.empty()) {
+    while (next < todo.size() && int(running.size()) < jobs && !forwarded) {
       const SweepMember& m = plan.members[todo[next]];
       fs::create_directories(out / m.name);
       running[start_member(self, plan, m, out / m.name, threads)] = todo[next++];
     }
     int wstatus = 0;
-    const pid_t pid = waitpid(-1, &wstatus, 0);
+    const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
     if (pid < 0) break;
+    if (pid == 0) {  // none finished: pass an interrupt on to the members, once
+      if (InterruptGuard::signal() != 0 && !forwarded) {
+        for (const auto& [member_pid, k] : running) kill(member_pid, InterruptGuard::signal());
+        forwarded = true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const SweepMember& m = plan.members[it->second];
     running.erase(it);
     const std::string status = member_status(out / m.name);
     const bool ok = WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0 && status == "completed";
-    if (!ok) ++failed;
+    if (!ok && status != "interrupted") ++failed;
     const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
-    std::cerr << "sweep: " << m.name << ": " << (ok ? "completed" : "FAILED (" + (status.empty() ? "no run.json, see run.log" : status) + ")")
+    std::cerr << "sweep: " << m.name << ": "
+              << (ok ? "completed" : status == "interrupted" ? "interrupted" : "FAILED (" + (status.empty() ? "no run.json, see run.log" : status) + ")")
               << "  [" << minutes << " min]\n";
     write_summary(plan, out);
+  }
+  if (forwarded) {
+    write_summary(plan, out);
+    std::cerr << "sweep: interrupted; the same command again resumes the unfinished members\n";
+    return 128 + InterruptGuard::signal();
   }
   write_summary(plan, out);
   std::cerr << "sweep: " << out.string() << "/summary.csv (" << plan.members.size() << " members"

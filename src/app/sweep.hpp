@@ -4,7 +4,8 @@
 //   sphfsi sweep FILE.toml | PRESET            (presets: gate-stiffness, gate-thickness)
 // Each member runs as its own `sphfsi run` process in DIR/NAME; DIR/summary.csv collects each
 // member's parameters, status, wall time and results. Completed members are skipped when the
-// same sweep runs again; a failed member is reported and does not stop the others. Under
+// same sweep runs again and interrupted ones resumed from their checkpoints; a failed member is
+// reported and does not stop the others. Under
 // mpirun, rank r of n runs the members k with k % n == r (Open MPI's environment variables).
 #include <string>
 #include <utility>
@@ -45,7 +46,8 @@ SweepPlan parse_sweep_text(const std::string& text, const std::string& source);
 SweepPlan preset_plan(const std::string& name);
 std::vector<std::string> preset_names();
 
-/// Exit codes: 0 every member completed, 2 bad input, 4 one or more members failed.
+/// Exit codes: 0 every member completed, 2 bad input, 4 one or more members failed, 130/143
+/// interrupted (SIGINT/SIGTERM, passed on to the running members, which checkpoint and stop).
 int sweep_command(const SweepOptions& options, const std::string& self_executable);
 
 }  // namespace sphfsi

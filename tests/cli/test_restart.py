@@ -151,6 +151,36 @@ class KillAndResume(RunFolders):
                     self.assertNotEqual(record(out)["steps"], 0)
 
 
+class SweepInterrupt(RunFolders):
+    def test_an_interrupted_sweep_resumes_its_members(self):
+        case, sets = "elastic-gate", CASES["elastic-gate"]
+        reference = self.path("reference")
+        r = sphfsi("run", case, *sets, "--set", "alpha=0.2", *QUIET, "--threads", "1", "--out", reference)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        out = self.path("sweep")
+        args = ["sweep", case, "--grid", "alpha=0.1,0.2", *sets, "--out", out, "--jobs", "2", "--threads", "1", "--no-plot"]
+        proc = start(*args)
+        members = [os.path.join(out, m) for m in ("alpha=0.1", "alpha=0.2")]
+        while proc.poll() is None and any(len(glob.glob(os.path.join(m, "checkpoints", "*.h5"))) < 2 for m in members):
+            time.sleep(0.02)
+        proc.send_signal(signal.SIGINT)  # as Ctrl-C: the sweep passes it on to its members
+        _, err = proc.communicate(timeout=120)
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertIn("interrupted", err)
+        for m in members:
+            self.assertEqual(record(m)["status"], "interrupted")
+        proc = start(*args)
+        _, err = proc.communicate(timeout=600)
+        self.assertEqual(proc.returncode, 0, err)
+        with open(os.path.join(out, "summary.csv")) as f:
+            rows = list(f)[1:]
+        self.assertEqual(len(rows), 2)
+        self.assertTrue(all(",completed," in row for row in rows), rows)
+        for m in members:
+            self.assertGreaterEqual(len(record(m)["resumed_at_s"]), 1)
+        self.assert_same_run(reference, members[1])
+
+
 class CheckpointFiles(RunFolders):
     ARGS = ["--set", "dx=0.01", "--set", "t_end=0.2", "--set", "frame_interval=0.02",
             "--set", "checkpoint_interval=0.05", "--set", "checkpoint_keep=3", *QUIET, "--threads", "1"]
