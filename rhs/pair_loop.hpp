@@ -18,25 +18,34 @@ namespace sphfsi {
 template <class Kernel> struct UniformSmoothing {
   Kernel kernel;
   Real pair_h(Index, Index) const { return kernel.h; }
-  void evaluate(Real r, Real, Real& W, Real& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
+  void evaluate(Index, Index, Real r, Real, Real& W, Real& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
 };
 
 /// Variable spacing: each particle has its own h, a pair uses the symmetric mean
 /// h_ij = (h_i + h_j) / 2, so W_ij = W_ji and the pair forces stay equal and opposite.
 template <int D, class Kernel> struct PairMeanSmoothing {
-  const Real* h;              // per particle [m]
-  Real unit_normalisation;    // sigma at h = 1
-  explicit PairMeanSmoothing(const Real* smoothing_length)
-      : h(smoothing_length), unit_normalisation(Kernel::normalisation(1.0)) {}
+  const Real* h;        // per particle [m]
+  const Real* inv_h;    // 1 / h per particle, from scaling()
+  const Real* sigma;    // the kernel's normalisation at each particle's h, from scaling()
+  Real unit_normalisation = Kernel::normalisation(1.0);  // sigma at h = 1
+
+  /// 1/h and sigma(h) as evaluate() computes them for a pair.
+  Real normalisation(Real inv) const {
+    Real s = unit_normalisation;
+    for (int d = 0; d < D; ++d) s *= inv;
+    return s;
+  }
   Real pair_h(Index i, Index j) const { return 0.5 * (h[i] + h[j]); }
-  void evaluate(Real r, Real h_ij, Real& W, Real& dW_dr) const {
-    const Real inv_h = 1.0 / h_ij;
-    Real sigma = unit_normalisation;
-    for (int d = 0; d < D; ++d) sigma *= inv_h;
+  void evaluate(Index i, Index j, Real r, Real h_ij, Real& W, Real& dW_dr) const {
+    // Most pairs lie inside one spacing region: then h_ij = h_i exactly, and the particle's
+    // reciprocal and normalisation (the same numbers) save a division.
+    const bool same = h[i] == h[j];
+    const Real inv = same ? inv_h[i] : 1.0 / h_ij;
+    const Real s = same ? sigma[i] : normalisation(inv);
     Real w, dw;
-    Kernel::shape(r * inv_h, w, dw);
-    W = sigma * w;
-    dW_dr = sigma * inv_h * dw;
+    Kernel::shape(r * inv, w, dw);
+    W = s * w;
+    dW_dr = s * inv * dw;
   }
 };
 
@@ -62,7 +71,7 @@ void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, cons
       g.d_ij = std::sqrt(d2);
       const Real eta2 = 0.01 * sq(g.h_ij);
       Real dW_dr;
-      kernel.evaluate(g.d_ij, g.h_ij, g.W_ij, dW_dr);
+      kernel.evaluate(i, j, g.d_ij, g.h_ij, g.W_ij, dW_dr);
       // One division for three reciprocals: divisions dominate the cost of a pair.
       const Real a = d2 + eta2, b = f.rho[i] + f.rho[j];
       const Real q = 1.0 / (g.d_ij * a * b);

@@ -4,6 +4,7 @@
 // origin (dx/2, ...) puts them at cell centres, so blocks of different spacing tile a region.
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 
@@ -21,9 +22,12 @@ template <int D> struct LatticeRange {
   LatticeRange(const Vec<D>& origin, const Vec<D>& lo, const Vec<D>& hi, Real dx) {
     double points = 1.0;
     for (int d = 0; d < D; ++d) points *= std::max(0.0, (hi[d] - lo[d]) / dx + 1.0);
-    if (!(points <= max_block_particles))
-      throw InputError("particle spacing " + std::to_string(dx) + " m gives " + std::to_string(points) +
-                       " particles in one block, more than sphfsi takes (1e8)");
+    if (!(points <= max_block_particles)) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "particle spacing %g m gives %.3g particles in one block, more than sphfsi takes (1e8)",
+                    dx, points);
+      throw InputError(msg);
+    }
     for (int d = 0; d < D; ++d) {
       first[d] = long(std::ceil((lo[d] - origin[d]) / dx - 1e-6));
       last[d] = long(std::floor((hi[d] - origin[d]) / dx + 1e-6));
