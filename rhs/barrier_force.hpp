@@ -29,15 +29,15 @@ Vec<D> barrier_acceleration(const Vec<D>& v_ab, const Vec<D>& n_b, Real distance
 /// approach, and the reversal grows from step to step (see docs/validation.md).
 template <int D> Real barrier_gain(const Scene<D>& s) {
   const auto& P = s.particles;
-  std::vector<char> on_interface(std::size_t(P.size()), 0);
-  for (const auto& chain : s.interface_chains)
-    for (Index i : chain) on_interface[i] = 1;
+  std::vector<Index> interface;
+  for (const auto& chain : s.interface_chains) interface.insert(interface.end(), chain.begin(), chain.end());
+  std::sort(interface.begin(), interface.end());
+  interface.erase(std::unique(interface.begin(), interface.end()), interface.end());
   std::vector<Real> solid_sum(std::size_t(P.size()), 0.0);
   Real fluid_max = 0.0;
   for (Index a = 0; a < s.solid_begin; ++a) {
     Real sum = 0.0;
-    for (Index b = s.solid_begin; b < s.n_moving; ++b) {
-      if (!on_interface[b]) continue;
+    for (Index b : interface) {
       const Real h = 0.5 * (s.smoothing_length_of(a) + s.smoothing_length_of(b));
       const Real R = (P.position[a] - P.position[b]).norm() / h;
       if (!(R > 0.0 && R < 2.0)) continue;
