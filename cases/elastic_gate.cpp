@@ -63,6 +63,7 @@ Scene<2> build(const Parameters& p) {
   const long n_clamp = std::lround((clamp_top - gate_length) / dx_s);
   if (n_cols < 2) throw InputError("dx_solid: the gate needs at least 2 particles across its thickness");
   if (n_free < 2 || n_clamp < 1) throw InputError("dx_solid is too coarse for the gate's length and clamp");
+  check_block_size(double(n_cols) * double(n_free + n_clamp), dx_s);
   // The fine region [x_fine, x_gate] ends on the coarse lattice and holds whole fine cells.
   const Real x_fine = std::max(0.0, std::round((x_gate - p.get_real("fine_width")) / dx_c) * dx_c);
   const Real fine_cells = (x_gate - x_fine) / dx_f;

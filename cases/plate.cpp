@@ -30,6 +30,7 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
   const long nx = std::lround(L / dx), ny = std::lround(H / dx), nc = std::lround(p.get_real("clamp_length") / dx);
   if (ny < 2) throw InputError("dx = " + std::to_string(dx) + ": the plate needs at least 2 particles across its thickness");
   if (nc == 0) throw InputError("clamp_length: the plate needs a clamp (a held insert of at least one spacing)");
+  check_block_size(double(nx + nc) * double(ny), dx);
   setup_sph(s, p);
   setup_solid(s, p);
   s.solid_begin = 0;

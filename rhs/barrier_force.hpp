@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rhs/pair_geometry.hpp"
+#include "src/neighbors/cell_list.hpp"
 #include "src/scene/scene.hpp"
 
 namespace sphfsi {
@@ -33,11 +34,28 @@ template <int D> Real barrier_gain(const Scene<D>& s) {
   for (const auto& chain : s.interface_chains) interface.insert(interface.end(), chain.begin(), chain.end());
   std::sort(interface.begin(), interface.end());
   interface.erase(std::unique(interface.begin(), interface.end()), interface.end());
+  if (interface.empty()) return 0.0;
+  // The interface particles binned in cells of the largest pair support, over their own box.
+  std::vector<Vec<D>> at;
+  Vec<D> lo = P.position[interface[0]], hi = lo;
+  Real h_max = 0.0;
+  for (Index b : interface) {
+    at.push_back(P.position[b]);
+    lo = lo.cwiseMin(P.position[b]);
+    hi = hi.cwiseMax(P.position[b]);
+  }
+  for (Index i = 0; i < P.size(); ++i) h_max = std::max(h_max, s.smoothing_length_of(i));
+  CellList<D> cells(lo, hi, 2.0 * h_max);
+  cells.bin(at);
   std::vector<Real> solid_sum(std::size_t(P.size()), 0.0);
   Real fluid_max = 0.0;
+  std::vector<Index> near;
   for (Index a = 0; a < s.solid_begin; ++a) {
+    near.clear();
+    cells.for_each_near(P.position[a], [&](Index k) { near.push_back(interface[k]); });
+    std::sort(near.begin(), near.end());  // sums in index order
     Real sum = 0.0;
-    for (Index b : interface) {
+    for (Index b : near) {
       const Real h = 0.5 * (s.smoothing_length_of(a) + s.smoothing_length_of(b));
       const Real R = (P.position[a] - P.position[b]).norm() / h;
       if (!(R > 0.0 && R < 2.0)) continue;

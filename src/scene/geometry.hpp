@@ -13,8 +13,20 @@
 namespace sphfsi {
 
 /// The most particles one block may hold: beyond it a spacing is a typo, not a run (and the
-/// 32-bit particle index would overflow).
-inline constexpr double max_block_particles = 1e8;
+/// 32-bit particle index would overflow). Adjustable (the fuzz harness keeps scenes small).
+inline double& max_block_particles() {
+  static double limit = 1e8;
+  return limit;
+}
+
+/// InputError when a block of `points` particles at spacing dx is more than sphfsi takes.
+inline void check_block_size(double points, Real dx) {
+  if (points <= max_block_particles()) return;
+  char msg[160];
+  std::snprintf(msg, sizeof msg, "particle spacing %g m gives %.3g particles in one block, more than sphfsi takes (%.3g)",
+                dx, points, max_block_particles());
+  throw InputError(msg);
+}
 
 /// Integer lattice coordinates of the points of [lo, hi] (inclusive, with round-off slack).
 template <int D> struct LatticeRange {
@@ -22,12 +34,7 @@ template <int D> struct LatticeRange {
   LatticeRange(const Vec<D>& origin, const Vec<D>& lo, const Vec<D>& hi, Real dx) {
     double points = 1.0;
     for (int d = 0; d < D; ++d) points *= std::max(0.0, (hi[d] - lo[d]) / dx + 1.0);
-    if (!(points <= max_block_particles)) {
-      char msg[160];
-      std::snprintf(msg, sizeof msg, "particle spacing %g m gives %.3g particles in one block, more than sphfsi takes (1e8)",
-                    dx, points);
-      throw InputError(msg);
-    }
+    check_block_size(points, dx);
     for (int d = 0; d < D; ++d) {
       first[d] = long(std::ceil((lo[d] - origin[d]) / dx - 1e-6));
       last[d] = long(std::floor((hi[d] - origin[d]) / dx + 1e-6));

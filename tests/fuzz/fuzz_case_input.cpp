@@ -12,6 +12,7 @@
 #include "cases/registry.hpp"
 #include "src/app/runner.hpp"
 #include "src/io/case_file.hpp"
+#include "src/scene/geometry.hpp"
 
 namespace {
 
@@ -25,10 +26,12 @@ void expect_one_line(const InputError& e) {
 }
 
 /// Builds the scene of accepted parameters when its size is bounded (every spacing at least
-/// 4 mm), so each input stays fast; the checks a run makes before it starts all run here.
+/// 4 mm, at most 20000 particles a block, else an InputError), so each input stays fast; the
+/// checks a run makes before it starts all run here.
 void build_if_small(const CaseInfo& info, const Parameters& p) {
   for (const auto& e : p.entries())
     if (e.name.starts_with("dx") && e.text != "auto" && e.number < 0.004) return;
+  max_block_particles() = 2e4;
   check_run_size(p);
   if (p.get_integer("dim") == 2) check_inside_domain(info.build_2d(p));
   else if (p.get_integer("dim") == 3 && info.build_3d && p.get_real("dx") >= 0.02) check_inside_domain(info.build_3d(p));
