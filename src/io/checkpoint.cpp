@@ -1,7 +1,8 @@
 #include "src/io/checkpoint.hpp"
 
+#include "src/io/hdf5_file.hpp"
+
 #include <fcntl.h>
-#include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -110,11 +111,7 @@ void write_checkpoint(const std::string& run_dir, const Checkpoint& c, int keep)
   record["probe_rows"] = c.probe_times.size();
   const std::string text = record.dump();
 
-  const hid_t props = H5Pcreate(H5P_FILE_CREATE);
-  H5Pset_obj_track_times(props, false);
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, props, H5P_DEFAULT);
-  H5Pclose(props);
-  if (file < 0) throw std::runtime_error("cannot create " + tmp + " (disk full or not writable?)");
+  const hid_t file = create_hdf5_file(tmp);
   try {
     write_checked(file, "record", text.data(), text.size(), H5T_NATIVE_CHAR);
     write_checked(file, "state", c.state.data(), c.state.size(), H5T_NATIVE_DOUBLE);

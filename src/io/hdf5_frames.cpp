@@ -1,6 +1,7 @@
 #include "src/io/hdf5_frames.hpp"
 
-#include <hdf5.h>
+#include "src/io/hdf5_file.hpp"
+
 
 #include <cstdio>
 #include <filesystem>
@@ -73,11 +74,7 @@ void FrameWriter::resume(const std::string& directory, const std::vector<double>
 void FrameWriter::write(const FrameData& f) {
   const std::size_t k = times_.size();
   const std::string path = directory_ + "/frames/" + frame_file(k), tmp = path + ".tmp";
-  const hid_t props = H5Pcreate(H5P_FILE_CREATE);
-  H5Pset_obj_track_times(props, false);
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, props, H5P_DEFAULT);
-  H5Pclose(props);
-  if (file < 0) throw std::runtime_error("cannot create " + tmp + " (disk full or not writable?)");
+  const hid_t file = create_hdf5_file(tmp);
   try {
     const hid_t g = H5Gopen2(file, "/", H5P_DEFAULT);
     const hid_t scalar = H5Screate(H5S_SCALAR);
@@ -111,11 +108,7 @@ void FrameWriter::write(const FrameData& f) {
 
 void FrameWriter::write_index() const {
   const std::string path = directory_ + "/frames.h5", tmp = path + ".tmp";
-  const hid_t props = H5Pcreate(H5P_FILE_CREATE);
-  H5Pset_obj_track_times(props, false);
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, props, H5P_DEFAULT);
-  H5Pclose(props);
-  if (file < 0) throw std::runtime_error("cannot create " + tmp + " (disk full or not writable?)");
+  const hid_t file = create_hdf5_file(tmp);
   const hid_t group_props = H5Pcreate(H5P_GROUP_CREATE);
   H5Pset_obj_track_times(group_props, false);
   const hid_t g = H5Gcreate2(file, "frames", H5P_DEFAULT, group_props, H5P_DEFAULT);
