@@ -1,5 +1,7 @@
 #include "cases/common.hpp"
 
+#include <algorithm>
+
 #include "src/kernels/cubic_spline.hpp"
 #include "src/neighbors/cell_list.hpp"
 
@@ -152,6 +154,77 @@ template <int D> Real penetrations(const ProbeContext<D>& c) {
   return Real(inside);
 }
 
+namespace {
+template <int D> Real kinetic_energy(const ProbeContext<D>& c) {
+  Real e = 0.0;
+  for (Index i = 0; i < c.scene.n_moving; ++i) e += 0.5 * c.scene.particles.mass[i] * c.velocity[i].squaredNorm();
+  return e;
+}
+
+template <int D> Real elastic_energy(const ProbeContext<D>& c) {
+  const SolidMaterial& mat = c.scene.solid;
+  Real e = 0.0;
+  for (Index i = 0; i < c.scene.n_moving; ++i) {
+    if (c.scene.particles.kind[i] != Kind::solid) continue;
+    const Mat<D>& S = c.deviatoric_stress[i];
+    // S:S with S_zz = -(S_xx + S_yy) in plane strain.
+    const Real SS = D == 2 ? S.squaredNorm() + sq(S.trace()) : S.squaredNorm();
+    const Real V = c.scene.particles.mass[i] / c.density[i];
+    e += V * (SS / (4.0 * mat.shear_modulus) + sq(c.pressure[i]) / (2.0 * mat.bulk_modulus));
+  }
+  return e;
+}
+
+template <int D> Real total_energy(const ProbeContext<D>& c) {
+  Real e = kinetic_energy(c) + elastic_energy(c);
+  const Scene<D>& s = c.scene;
+  const Real fluid_modulus = s.fluid.rest_density * sq(s.fluid.sound_speed);
+  for (Index i = 0; i < s.n_moving; ++i) {
+    const Real m = s.particles.mass[i];
+    e -= m * s.gravity.dot(c.position[i]);
+    if (s.particles.kind[i] == Kind::fluid) e += m / c.density[i] * sq(c.pressure[i]) / (2.0 * fluid_modulus);
+  }
+  return e;
+}
+
+/// Each moving particle's distance to its nearest neighbour of the same body, over its initial
+/// spacing (capped at 1: pairs further apart than that are not looked for).
+template <int D> std::vector<Real> nearest_neighbour_distance(const ProbeContext<D>& c) {
+  const Scene<D>& s = c.scene;
+  const Index n = s.n_moving;
+  // Each particle's own initial spacing: h scales with it where the spacing varies.
+  std::vector<Real> spacing(std::size_t(n), s.spacing);
+  if (s.variable_spacing()) {
+    const Real h_min = *std::min_element(s.particles.smoothing_length.begin(), s.particles.smoothing_length.end());
+    for (Index i = 0; i < n; ++i) spacing[i] = s.spacing * s.smoothing_length_of(i) / h_min;
+  }
+  std::vector<Vec<D>> moving(c.position.begin(), c.position.begin() + n);
+  CellList<D> cells(s.domain_min, s.domain_max, *std::max_element(spacing.begin(), spacing.end()));
+  cells.bin(moving);
+  std::vector<Real> nearest(std::size_t(n), 1.0);
+  for (Index i = 0; i < n; ++i)
+    cells.for_each_near(moving[i], [&](Index j) {
+      if (j != i && s.particles.body[j] == s.particles.body[i])
+        nearest[i] = std::min(nearest[i], (moving[i] - moving[j]).norm() / std::min(spacing[i], spacing[j]));
+    });
+  return nearest;
+}
+}  // namespace
+
+template <int D> void add_stability_probes(Scene<D>& s) {
+  s.probes.push_back({"kinetic_energy_J_per_m", kinetic_energy<D>});
+  s.probes.push_back({"elastic_energy_J_per_m", elastic_energy<D>});
+  s.probes.push_back({"total_energy_J_per_m", total_energy<D>});
+  s.probes.push_back({"min_pair_distance_over_dx", [](const ProbeContext<D>& c) {
+                        const auto d = nearest_neighbour_distance(c);
+                        return *std::min_element(d.begin(), d.end());
+                      }});
+  s.probes.push_back({"paired_fraction", [](const ProbeContext<D>& c) {
+                        const auto d = nearest_neighbour_distance(c);
+                        return Real(std::count_if(d.begin(), d.end(), [](Real r) { return r < 0.5; })) / Real(d.size());
+                      }});
+}
+
 #define SPHFSI_INSTANTIATE(D)                                                                   \
   template void setup_sph<D>(Scene<D>&, const Parameters&);                                    \
   template void setup_fluid<D>(Scene<D>&, const Parameters&, Real);                            \
@@ -160,7 +233,8 @@ template <int D> Real penetrations(const ProbeContext<D>& c) {
   template Real fluid_volume<D>(const ProbeContext<D>&);                                       \
   template std::function<Real(const ProbeContext<D>&)> water_level_probe<D>(Real, Real);      \
   template std::function<Real(const ProbeContext<D>&)> discharge_probe<D>(Real, Real);       \
-  template Real penetrations<D>(const ProbeContext<D>&);
+  template Real penetrations<D>(const ProbeContext<D>&);                                       \
+  template void add_stability_probes<D>(Scene<D>&);
 SPHFSI_INSTANTIATE(2)
 SPHFSI_INSTANTIATE(3)
 #undef SPHFSI_INSTANTIATE

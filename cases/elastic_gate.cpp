@@ -149,6 +149,7 @@ Scene<2> build(const Parameters& p) {
   s.probes.push_back({"water_level_m", water_level_probe<2>(p.get_real("level_probe_x"), dx_c)});
   s.probes.push_back({"discharge_m2ps", discharge_probe<2>(x_gate + 0.5 * thickness, dx_f)});
   s.probes.push_back({"penetrations", [](const ProbeContext<2>& c) { return penetrations(c); }});
+  add_stability_probes(s);
   return s;
 }
 

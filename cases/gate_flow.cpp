@@ -62,6 +62,7 @@ Scene<2> build(const Parameters& p) {
                           if (c.position[i][0] < x_gate) v += c.scene.particles.mass[i] / c.density[i];
                         return v;
                       }});
+  add_stability_probes(s);
   return s;
 }
 

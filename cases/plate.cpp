@@ -55,23 +55,7 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
     if (std::abs(x[0] - (Real(nx) - 0.5) * dx) < 1e-9 && std::abs(x[1]) < 0.5 * dx + 1e-9) tip.push_back(i);
   }
   add_tip_probes(s, tip);
-  s.probes.push_back({"kinetic_energy_J_per_m", [](const ProbeContext<2>& c) {
-                        Real e = 0.0;
-                        for (Index i = 0; i < c.scene.n_moving; ++i) e += 0.5 * c.scene.particles.mass[i] * c.velocity[i].squaredNorm();
-                        return e;
-                      }});
-  // Elastic energy: V (S:S / (4 G) + P^2 / (2 K)), with S_zz = -(S_xx + S_yy) in plane strain.
-  s.probes.push_back({"elastic_energy_J_per_m", [](const ProbeContext<2>& c) {
-                        const SolidMaterial& mat = c.scene.solid;
-                        Real e = 0.0;
-                        for (Index i = 0; i < c.scene.n_moving; ++i) {
-                          const Mat<2>& S = c.deviatoric_stress[i];
-                          const Real SS = S.squaredNorm() + sq(S.trace());
-                          const Real V = c.scene.particles.mass[i] / c.density[i];
-                          e += V * (SS / (4.0 * mat.shear_modulus) + sq(c.pressure[i]) / (2.0 * mat.bulk_modulus));
-                        }
-                        return e;
-                      }});
+  add_stability_probes(s);
   return s;
 }
 

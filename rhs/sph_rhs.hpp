@@ -202,11 +202,18 @@ template <int D> class SphRhs final : public OdeSystem {
     const Index M = layout_.n_moving;
 #pragma omp parallel for schedule(static) reduction(max : v_max)
     for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
-    const Real c = std::max(scene_.has_fluid() ? scene_.fluid.sound_speed : 0.0,
-                            scene_.has_solid() ? scene_.solid.wave_speed() : 0.0);
+    const Real c = signal_speed();
     const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
     return limits_.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
   }
+
+  /// The fastest wave of the scene: the fluid's sound speed or the solid's P wave.
+  Real signal_speed() const {
+    return std::max(scene_.has_fluid() ? scene_.fluid.sound_speed : 0.0, scene_.has_solid() ? scene_.solid.wave_speed() : 0.0);
+  }
+  /// The step of CFL number 1 for particles at rest, h_min / c: fixed steps are quoted as
+  /// multiples of it (the integrator studies' "CFL number").
+  Real unit_cfl_step() const { return min_smoothing_length_ / signal_speed(); }
 
   void component_scales(Real* scale) const override {
     const std::size_t nr = std::size_t(D * layout_.n_moving);

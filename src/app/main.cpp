@@ -4,6 +4,8 @@
 //   sphfsi run --resume DIR [--set t_end=...] [--threads N] [--quiet] [--no-plot]
 //   sphfsi sweep CASE|FILE.toml|PRESET [--grid key=v1,v2,...] [--set key=value ...] [--out DIR]
 //                [--jobs N] [--threads N] [--no-plot]
+//   sphfsi study stability|work-precision|alpha|reference|presets [TARGET] [options]
+//                (analysis/study.py: `sphfsi study --help`)
 //   sphfsi cases [--parameters]
 //   sphfsi --version
 #include <CLI/CLI.hpp>
@@ -63,6 +65,11 @@ int main(int argc, char** argv) {
   bool sweep_no_plot = false;
   sweep_cmd->add_flag("--no-plot", sweep_no_plot, "do not draw the family plots");
 
+  std::vector<std::string> study_args;
+  auto* study_cmd = app.add_subcommand("study", "integrator studies: stability|work-precision|alpha|reference|presets TARGET (analysis/study.py)");
+  study_cmd->prefix_command();  // everything after `study` goes to the script, --help included
+  study_cmd->set_help_flag();
+
   bool with_parameters = false;
   auto* cases_cmd = app.add_subcommand("cases", "list the built-in cases");
   cases_cmd->add_flag("--parameters", with_parameters, "also list each case's parameters and defaults");
@@ -79,6 +86,8 @@ int main(int argc, char** argv) {
       list_cases(with_parameters);
       return 0;
     }
+    if (study_cmd->parsed())
+      return study_command(study_cmd->remaining(), std::filesystem::read_symlink("/proc/self/exe").string());
     if (sweep_cmd->parsed()) {
       for (const auto& s : sweep_sets) sweep.sets.push_back(parse_setting(s));
       sweep.plot = !sweep_no_plot;

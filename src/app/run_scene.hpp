@@ -100,6 +100,7 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["smoothing_length_m"] = scene.options.smoothing_length;
   record["sound_speed_mps"] = scene.fluid.sound_speed;
   if (scene.has_solid()) record["solid_wave_speed_mps"] = scene.solid.wave_speed();
+  record["unit_cfl_step_s"] = rhs.unit_cfl_step();
   if (scene.has(Term::barrier_force)) record["barrier_step_s"] = scene.solid_options.barrier_step;
   // Totals over every part of a resumed run.
   nlohmann::json earlier = resumed ? resumed->record.at("counters") : nlohmann::json{{"wall_time_s", 0.0}, {"rhs_seconds", 0.0}, {"rhs_calls", 0}, {"neighbor_builds", 0}, {"resumed_at_s", nlohmann::json::array()}};

@@ -1,6 +1,10 @@
 #include "src/app/runner.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -166,12 +170,36 @@ nlohmann::json stats_json(const IntegratorStats& s) {
 
 /// The plots of a finished run (analysis/plot_run.py); a missing Python or library is a warning.
 void run_plot_script(const std::string& dir, bool quiet) {
-  const char* env = std::getenv("SPHFSI_PYTHON");
-  const std::string python = env ? env : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-  const std::string cmd = python + " '" + std::string(SPHFSI_SOURCE_DIR) + "/analysis/plot_run.py' '" + dir +
-                          "'" + (quiet ? " >/dev/null 2>&1" : "");
+  const std::string cmd = analysis_command("plot_run.py") + " '" + dir + "'" + (quiet ? " >/dev/null 2>&1" : "");
   if (std::system(cmd.c_str()) != 0 && !quiet)
     std::cerr << "sphfsi: warning: plotting failed (" << cmd << ")\n";
 }
 
 }  // namespace sphfsi::detail
+
+namespace sphfsi {
+
+namespace {
+std::string python_interpreter() {
+  const char* env = std::getenv("SPHFSI_PYTHON");
+  return env ? env : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+}
+std::string analysis_script(const std::string& script) { return std::string(SPHFSI_SOURCE_DIR) + "/analysis/" + script; }
+}  // namespace
+
+std::string analysis_command(const std::string& script) { return python_interpreter() + " '" + analysis_script(script) + "'"; }
+
+int study_command(const std::vector<std::string>& arguments, const std::string& self) {
+  const std::string python = python_interpreter(), script = analysis_script("study.py");
+  std::vector<std::string> args = {python, script};
+  args.insert(args.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::setenv("SPHFSI", self.c_str(), 1);
+  ::execvp(python.c_str(), argv.data());
+  std::cerr << "sphfsi: cannot start " << python << " " << script << ": " << std::strerror(errno) << "\n";
+  return 1;
+}
+
+}  // namespace sphfsi

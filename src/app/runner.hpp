@@ -36,6 +36,14 @@ class InterruptGuard {
   static int signal();  // 0 while not interrupted
 };
 
+/// The command that runs analysis/SCRIPT with Python: $SPHFSI_PYTHON, else Debian's
+/// /usr/bin/python3 (which has numpy, matplotlib and h5py), else python3 from PATH.
+std::string analysis_command(const std::string& script);
+
+/// `sphfsi study KIND [TARGET] [options]`: analysis/study.py with these arguments (it runs its
+/// members through `sphfsi sweep` with this executable, `self`). Returns only on failure to start.
+int study_command(const std::vector<std::string>& arguments, const std::string& self);
+
 /// Refuses output or step counts that no run could reach (a typo), before anything is built.
 void check_run_size(const Parameters& parameters);
 

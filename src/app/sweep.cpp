@@ -326,9 +326,7 @@ int sweep_command(const SweepOptions& o, const std::string& self) {
   std::cerr << "sweep: " << out.string() << "/summary.csv (" << plan.members.size() << " members"
             << (size > 1 ? ", rank " + std::to_string(rank) + " of " + std::to_string(size) : "") << ")\n";
   if (o.plot) {
-    const char* env = std::getenv("SPHFSI_PYTHON");
-    const std::string python = env ? env : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-    const std::string cmd = python + " '" + std::string(SPHFSI_SOURCE_DIR) + "/analysis/plot_sweep.py' '" + out.string() + "'";
+    const std::string cmd = analysis_command("plot_sweep.py") + " '" + out.string() + "'";
     if (std::system(cmd.c_str()) != 0) std::cerr << "sphfsi: warning: plotting failed (" << cmd << ")\n";
   }
   return failed > 0 ? 4 : 0;

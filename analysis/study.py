@@ -1,0 +1,527 @@
+#!/usr/bin/env python3
+"""Integrator studies (docs/integrators.md): `sphfsi study KIND TARGET [options]` runs this.
+
+  stability TARGET       largest stable CFL number of each (integrator, alpha) at fixed steps,
+                         and adaptive runs at a ladder of rtol
+  work-precision TARGET  error against wall time per integrator, fixed steps and tolerances,
+                         against a tight reference and against the experiment / Table 1
+  alpha TARGET           the tip history and results over the alpha ladder (the paper's Fig. 6)
+  reference [TARGET...]  the predictor-corrector reference runs at the paper's step
+
+TARGET: a case (oscillating-plate, elastic-gate, gate-flow, dam-break) or a hard-case preset
+(`study.py presets` lists them). --size picks the resolution: ci (seconds, the test suite), docs
+(what docs/integrators.md shows), paper (the paper's spacing: hours). Members run as sweeps
+(`sphfsi sweep`, in parallel, one thread each); run the same command again to resume: finished
+members are kept, interrupted ones continue from their checkpoints. Writes DIR/KIND.csv,
+DIR/KIND.png and DIR/KIND.md (DIR: --out, default runs/study/KIND-TARGET-SIZE).
+
+A run is unstable when it diverges (non-finite rates, a particle leaves the domain: exit 3), when
+its total energy rises above (1 + ENERGY_GROWTH) times the initial one, or when two particles of
+more than PAIRED_FRACTION of the particles have a neighbour of their body closer than half their
+initial spacing (probes total_energy_J_per_m and paired_fraction, written every probe interval).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sphfsi_data import ROOT, read_probes, read_reference  # noqa: E402
+
+ENERGY_GROWTH = 0.5
+PAIRED_FRACTION = 0.01  # of the moving particles, with a neighbour closer than half their spacing
+
+ALPHAS = ["1", "0.5", "0.2", "0.1", "0.05", "0.02", "0"]
+# label, --integrator, order, new right-hand-side evaluations per step
+INTEGRATORS = [
+    ("pc", "pc", 2, 2),
+    ("heun-euler", "erk:ARKODE_HEUN_EULER_2_1_2", 2, 2),
+    ("bs3", "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3", 3, 3),
+    ("ark436", "erk:ARKODE_ARK436L2SA_ERK_6_3_4", 4, 6),
+    ("dp5", "erk:ARKODE_DORMAND_PRINCE_7_4_5", 5, 6),
+    ("verner6", "erk:ARKODE_VERNER_8_5_6", 6, 8),
+]
+CFL_LADDER = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]
+RTOLS = ["1e-2", "1e-4", "1e-6"]
+
+PLATE = {"ci": ["dx=0.004", "t_end=0.05"], "docs": ["dx=0.004", "t_end=0.3"], "paper": ["t_end=0.6"]}
+GATE = {"ci": ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.004"],
+        "docs": ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.04"],
+        "paper": ["t_end=0.4"]}
+# The gate's moduli of METHOD §6.4 Table 2 (also the sweep preset gate-stiffness).
+GATE_H = ["shear_modulus=7.259e6", "bulk_modulus=33.875e6"]
+GATE_D = ["shear_modulus=1.281e6", "bulk_modulus=5.978e6"]
+
+TARGETS = {
+    "oscillating-plate": ("oscillating-plate", [], PLATE, ALPHAS, "Gray's plate, v0L = 0.01, artificial stress on"),
+    "elastic-gate": ("elastic-gate", [], GATE, ALPHAS, "the rubber gate released by the water column"),
+    "gate-flow": ("gate-flow", [], {"ci": ["dx=0.005", "t_end=0.02"], "docs": ["dx=0.004", "t_end=0.1"], "paper": []},
+                  ALPHAS, "flow under the rigid gate"),
+    "dam-break": ("dam-break", [], {"ci": ["dx=0.01", "t_end=0.05"], "docs": ["dx=0.005", "t_end=0.2"], "paper": []},
+                  ALPHAS, "Martin & Moyce's dam break"),
+    # Hard cases: what goes wrong is in docs/integrators.md.
+    "plate-tensile": ("oscillating-plate", ["artificial_stress=false"], PLATE, ALPHAS,
+                      "the plate without the artificial stress: tensile instability"),
+    "plate-large-amplitude": ("oscillating-plate", ["v0L=0.05"], PLATE, ALPHAS,
+                              "the plate at five times the amplitude (v0L = 0.05)"),
+    "gate-stiffest": ("elastic-gate", GATE_H, GATE, ALPHAS, "Table 2's stiffest gate (case H, +70 %)"),
+    "gate-softest": ("elastic-gate", GATE_D, GATE, ALPHAS, "Table 2's softest gate (case D, -70 %)"),
+    "gate-fine": ("elastic-gate", [], {"ci": ["dx=0.002", "dx_solid=0.001", "dx_fluid_far=0.002", "t_end=0.002"],
+                                       "docs": ["dx=0.0005", "t_end=0.01"], "paper": ["dx=0.0005"]},
+                  ALPHAS, "the gate at half the paper's spacing (solid and fluid 0.5 mm)"),
+}
+
+# The paper's steps (METHOD §6); the plate's is not given: its CFL step (pc, cfl = 0.2).
+PAPER_STEP = {"gate-flow": "2e-5", "elastic-gate": "3e-6", "oscillating-plate": "auto", "dam-break": "auto"}
+
+
+def target_settings(a):
+    case, sets, sizes, alphas, about = TARGETS[a.target]
+    return case, sets + sizes[a.size] + a.set, alphas, about
+
+
+def probe_settings(sets):
+    """One frame at the end and probes every 1/200 of the run (at most every ms), so that the
+    error metrics see the history."""
+    t_end = [float(s.split("=", 1)[1]) for s in sets if s.startswith("t_end=")]
+    return [f"frame_interval={t_end[-1]}", f"probe_interval={min(1e-3, t_end[-1] / 200):.6g}"] if t_end else []
+
+
+# ---------------------------------------------------------------------------------------------
+# Running members: one sweep file per round, members that ended (completed or failed) kept.
+
+def member_status(folder):
+    try:
+        with open(os.path.join(folder, "run.json")) as f:
+            return json.load(f).get("status", "")
+    except (OSError, ValueError):
+        return ""
+
+
+def run_members(a, case, common, members):
+    """members: {name: [key=value, ...]}. Runs those that have not ended. Returns their folders."""
+    base = os.path.join(a.out, "members")
+    todo = {n: s for n, s in members.items()
+            if not (member_status(os.path.join(base, n)) == "completed" or member_status(os.path.join(base, n)).startswith("failed"))}
+    if todo:
+        os.makedirs(base, exist_ok=True)
+        lines = [f'case = "{case}"', "", "[set]"] + [f'{k} = "{v}"' for k, v in (s.split("=", 1) for s in common)]
+        for name, sets in todo.items():
+            lines += ["", "[[member]]", f'name = "{name}"'] + [f'{k} = "{v}"' for k, v in (s.split("=", 1) for s in sets)]
+        sweep_file = os.path.join(a.out, "round.toml")
+        with open(sweep_file, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        rc = subprocess.run([a.sphfsi, "sweep", sweep_file, "--out", base, "--jobs", str(a.jobs), "--threads", "1",
+                             "--no-plot"]).returncode
+        if rc in (130, 143):
+            sys.exit(rc)
+    return {n: os.path.join(base, n) for n in members}
+
+
+def read_record(folder):
+    with open(os.path.join(folder, "run.json")) as f:
+        return json.load(f)
+
+
+def dry_run(a, case, sets):
+    """A zero-length run for what the scene records: step scales, speeds, barrier step."""
+    folder = os.path.join(a.out, "scene")
+    subprocess.run([a.sphfsi, "run", case, "--out", folder, "--overwrite", "--no-plot", "--quiet", "--threads", "1",
+                    *sum((["--set", s] for s in sets + ["t_end=1e-9", "frame_interval=1e-9", "probe_interval=1e-9",
+                                                        "checkpoint_interval=0"]), [])], check=True)
+    return read_record(folder)
+
+
+def physics_pins(case, record):
+    """Settings that keep the physics the same whatever the step: the barrier's dt_b is set by
+    the default step, so it is pinned to the value the default gives."""
+    return [f"barrier_dt={record['barrier_step_s']:.9g}"] if "barrier_step_s" in record else []
+
+
+def judge(folder):
+    """Stability of one finished member: (verdict, reason, time of failure)."""
+    r = read_record(folder)
+    status = r.get("status", "")
+    if status.startswith("failed"):
+        message = status[len("failed: "):]
+        reason = next((w for w in ("left the domain", "non-finite") if w in message), message[:40])
+        return "unstable", reason, r.get("simulated_time_s")
+    if status != "completed":
+        return "not run", status, None
+    p = read_probes(folder)
+    t = p["t"]
+    for name, col in p.items():
+        bad = ~np.isfinite(col)
+        if bad.any():
+            return "unstable", f"non-finite {name}", float(t[np.argmax(bad)])
+    if "total_energy_J_per_m" in p:
+        e = p["total_energy_J_per_m"]
+        over = e > (1.0 + ENERGY_GROWTH) * abs(e[0])
+        if over.any():
+            return "unstable", "energy growth", float(t[np.argmax(over)])
+    if "paired_fraction" in p:
+        close = p["paired_fraction"] > PAIRED_FRACTION
+        if close.any():
+            return "unstable", "pairing", float(t[np.argmax(close)])
+    return "stable", "", None
+
+
+def statistics(folder):
+    r = read_record(folder)
+    s = r.get("integrator", {}).get("statistics", {})
+    return {"wall_s": r.get("wall_time_s"), "steps": s.get("steps"), "rhs_evaluations": s.get("rhs_calls_total"),
+            "stability_limited_steps": s.get("stability_limited_steps"),
+            "accuracy_limited_steps": s.get("accuracy_limited_steps"), "rejected_error": s.get("rejected_error")}
+
+
+def label_of(spec):
+    return next(lab for lab, sp, *_ in INTEGRATORS if sp == spec)
+
+
+def write_csv(path, rows):
+    keys = list(rows[0])
+    for r in rows[1:]:
+        keys += [k for k in r if k not in keys]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+# ---------------------------------------------------------------------------------------------
+# stability
+
+def stability(a):
+    case, sets, alphas, about = target_settings(a)
+    if a.alphas:
+        alphas = a.alphas.split(",")
+    integrators = [i for i in INTEGRATORS if not a.integrators or i[0] in a.integrators.split(",")]
+    record = dry_run(a, case, sets)
+    unit = record["unit_cfl_step_s"]
+    common = sets + probe_settings(sets) + physics_pins(case, record)
+    ladder = [c for c in CFL_LADDER if c <= a.max_cfl]
+
+    def fixed_name(lab, alpha, cfl):
+        return f"{lab}_alpha{alpha}_cfl{cfl:g}"
+
+    def fixed_sets(spec, alpha, cfl):
+        return [f"integrator={spec}", f"alpha={alpha}", f"dt={cfl * unit:.9g}"]
+
+    # Search the ladder from CFL 0.2 (or its nearest rung): up while stable, down while not.
+    # Stability is taken to be monotone in the step; the rungs each pair ran are all reported.
+    start = min(range(len(ladder)), key=lambda k: abs(ladder[k] - 0.2))
+    state = {(lab, al): {"next": start, "stable": None, "unstable": None} for lab, *_ in integrators for al in alphas}
+    verdicts = {}
+    while True:
+        round_members = {}
+        for (lab, al), st in state.items():
+            k = st["next"]
+            if k is None:
+                continue
+            spec = next(sp for l2, sp, *_ in integrators if l2 == lab)
+            round_members[fixed_name(lab, al, ladder[k])] = (lab, al, k, fixed_sets(spec, al, ladder[k]))
+        if not round_members:
+            break
+        folders = run_members(a, case, common, {n: m[3] for n, m in round_members.items()})
+        for name, (lab, al, k, _) in round_members.items():
+            v = judge(folders[name])
+            verdicts[name] = v + (lab, al, ladder[k])
+            st = state[(lab, al)]
+            if v[0] == "stable":
+                st["stable"] = k if st["stable"] is None else max(st["stable"], k)
+                up = k + 1
+                st["next"] = up if up < len(ladder) and (st["unstable"] is None or up < st["unstable"]) else None
+            else:
+                st["unstable"] = k if st["unstable"] is None else min(st["unstable"], k)
+                down = k - 1
+                st["next"] = down if down >= 0 and st["stable"] is None else None
+
+    # Adaptive runs: every ERK table at each rtol, the scene's step limit (cfl) as the cap.
+    adaptive = {}
+    for lab, spec, *_ in integrators:
+        if spec == "pc":
+            continue
+        for al in alphas:
+            for rt in RTOLS:
+                adaptive[f"{lab}_alpha{al}_rtol{rt}"] = [f"integrator={spec}", f"alpha={al}", "dt=auto",
+                                                         f"rtol={rt}", f"atol={rt}"]
+    adaptive_folders = run_members(a, case, common, adaptive) if not a.no_adaptive else {}
+
+    rows = []
+    for (lab, al), st in state.items():
+        order, stages = next((o, s) for l2, _, o, s in integrators if l2 == lab)
+        best = ladder[st["stable"]] if st["stable"] is not None else 0.0
+        fail = ladder[st["unstable"]] if st["unstable"] is not None else None
+        why = verdicts.get(fixed_name(lab, al, fail), ("", "", None))[1] if fail is not None else ""
+        rows.append({"integrator": lab, "alpha": al, "max_stable_cfl": best,
+                     "first_unstable_cfl": fail if fail is not None else "",
+                     "failure": why, "rhs_evaluations_per_step": stages,
+                     "max_stable_cfl_per_evaluation": round(best / stages, 4)})
+    write_csv(os.path.join(a.out, "stability.csv"), rows)
+    runs = []
+    for name, (verdict, reason, t_fail, lab, al, cfl) in sorted(verdicts.items()):
+        runs.append({"member": name, "integrator": lab, "alpha": al, "cfl": cfl, "dt_s": cfl * unit,
+                     "verdict": verdict, "reason": reason, "t_fail_s": t_fail, **statistics(os.path.join(a.out, "members", name))})
+    for name, folder in adaptive_folders.items():
+        verdict, reason, t_fail = judge(folder)
+        lab, rest = name.split("_alpha")
+        al, rt = rest.split("_rtol")
+        runs.append({"member": name, "integrator": lab, "alpha": al, "rtol": rt, "verdict": verdict, "reason": reason,
+                     "t_fail_s": t_fail, **statistics(folder)})
+    write_csv(os.path.join(a.out, "stability_runs.csv"), runs)
+
+    plt = pyplot()
+    labs = [lab for lab, *_ in integrators]
+    grid = np.array([[next(r["max_stable_cfl"] for r in rows if r["integrator"] == lab and r["alpha"] == al)
+                      for al in alphas] for lab in labs])
+    fig, ax = plt.subplots(figsize=(1.1 * len(alphas) + 2, 0.6 * len(labs) + 1.6))
+    im = ax.imshow(grid, cmap="viridis", aspect="auto", vmin=0.0)
+    ax.set_xticks(range(len(alphas)), [f"α = {al}" for al in alphas])
+    ax.set_yticks(range(len(labs)), labs)
+    for i in range(len(labs)):
+        for j in range(len(alphas)):
+            ax.text(j, i, f"{grid[i, j]:g}", ha="center", va="center", color="w" if grid[i, j] < grid.max() / 2 else "k")
+    fig.colorbar(im, label="largest stable CFL number (fixed step = CFL h_min / c)")
+    ax.set_title(f"{a.target} ({a.size}): {about}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "stability.png"), dpi=120)
+
+    lines = [f"# Stability: {a.target} ({about}), size {a.size}", "",
+             f"Settings: {' '.join(common)}; fixed step dt = CFL x {unit:.4g} s (h_min / c). "
+             f"Unstable: diverged, total energy above {1 + ENERGY_GROWTH:g} x the initial, or more than "
+             f"{100 * PAIRED_FRACTION:g} % of the particles closer than half their spacing to a neighbour. CFL ladder searched: {', '.join(f'{c:g}' for c in ladder)}.", "",
+             "Largest stable CFL number (first unstable rung, and why):", "",
+             "| integrator | " + " | ".join(f"α = {al}" for al in alphas) + " |", "|---|" + "---|" * len(alphas)]
+    for lab in labs:
+        cells = []
+        for al in alphas:
+            r = next(r for r in rows if r["integrator"] == lab and r["alpha"] == al)
+            cells.append(f"{r['max_stable_cfl']:g}" + (f" ({r['first_unstable_cfl']:g}: {r['failure']})" if r["first_unstable_cfl"] != "" else ""))
+        lines.append(f"| {lab} | " + " | ".join(cells) + " |")
+    if adaptive_folders:
+        lines += ["", "Adaptive runs (verdict, steps, stability-limited steps, wall time):", "",
+                  "| member | verdict | steps | stability-limited | wall [s] |", "|---|---|---|---|---|"]
+        for r in runs:
+            if "rtol" in r:
+                lines.append(f"| {r['member']} | {r['verdict']} {r['reason']} | {r['steps']} | "
+                             f"{r['stability_limited_steps']} | {r['wall_s']:.1f} |")
+    with open(os.path.join(a.out, "stability.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+# ---------------------------------------------------------------------------------------------
+# work-precision
+
+def history_error(case, p, ref):
+    """The error of a member's history against the reference run, on the common probe times."""
+    n = min(len(p["t"]), len(ref["t"]))
+    if case == "oscillating-plate":
+        return float(np.max(np.abs(p["tip_uy"][:n] - ref["tip_uy"][:n])) / np.max(np.abs(ref["tip_uy"][:n])))
+    if case == "elastic-gate":
+        d = np.hypot(p["tip_ux"][:n] - ref["tip_ux"][:n], p["tip_uy"][:n] - ref["tip_uy"][:n])
+        return float(np.sqrt(np.mean(d ** 2)))
+    return float(np.max(np.abs(p["surge_front_m"][:n] - ref["surge_front_m"][:n])))
+
+
+ERROR_UNITS = {"oscillating-plate": "max |Δ tip u_y| / max |tip u_y|", "elastic-gate": "RMS |Δ tip u| [m]",
+               "gate-flow": "max |Δ surge front| [m]", "dam-break": "max |Δ surge front| [m]"}
+
+
+def data_error(case, folder):
+    """The error against the experiment or the paper's numbers, in the units of history_error;
+    None where the case has none at this length."""
+    res = (read_record(folder).get("results") or {})
+    if case == "oscillating-plate" and "period_c0_over_L" in res:  # Table 1: A/L 0.125, T c0/L 80.95
+        return max(abs(res["amplitude_over_L"] - 0.125) / 0.125, abs(res["period_c0_over_L"] - 80.95) / 80.95)
+    if case == "elastic-gate" and res.get("tip_ux_rmse_points", 0) >= 3:  # the experiment from 0.084 s on
+        return math.hypot(res["tip_ux_rmse"], res["tip_uy_rmse"])
+    if case == "dam-break" and res.get("front_rmse_Z_martin_moyce") is not None:  # Z = x / a, in metres here
+        return res["front_rmse_Z_martin_moyce"] * read_record(folder)["parameters"]["column_width"]
+    return None
+
+
+def work_precision(a):
+    case, sets, _, about = target_settings(a)
+    record = dry_run(a, case, sets)
+    unit = record["unit_cfl_step_s"]
+    common = sets + probe_settings(sets) + physics_pins(case, record)
+    members = {"reference": ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10", "cfl=0.05"]}
+    fixed = [0.4, 0.2, 0.1, 0.05]
+    for lab, spec, *_ in INTEGRATORS:
+        for c in fixed:
+            members[f"{lab}_cfl{c:g}"] = [f"integrator={spec}", f"dt={c * unit:.9g}"]
+        if spec != "pc":
+            for rt in ["1e-3", "1e-5", "1e-7"]:
+                members[f"{lab}_rtol{rt}"] = [f"integrator={spec}", "dt=auto", f"rtol={rt}", f"atol={rt}"]
+    if a.quick:  # the test suite: two steps of pc and BS3 and one tolerance
+        members = {k: v for k, v in members.items() if k in ("reference", "pc_cfl0.2", "pc_cfl0.1", "bs3_cfl0.2",
+                                                              "bs3_cfl0.1", "dp5_rtol1e-5")}
+    folders = run_members(a, case, common, members)
+    ref = read_probes(folders["reference"])
+    floor = data_error(case, folders["reference"])
+    rows = []
+    for name, folder in folders.items():
+        if name == "reference":
+            continue
+        lab, setting = name.split("_", 1)
+        verdict, reason, _ = judge(folder)
+        row = {"member": name, "integrator": lab, "setting": setting, "verdict": verdict, **statistics(folder)}
+        if verdict == "stable":
+            row["error_vs_reference"] = history_error(case, read_probes(folder), ref)
+            row["error_vs_data"] = data_error(case, folder)
+        rows.append(row)
+    # The floor: the spatial discretisation's own error against the data (the reference's);
+    # a setting is "at the floor" when its error against the reference is below 1 % of it.
+    for r in rows:
+        r["at_floor"] = bool(floor is not None and r.get("error_vs_reference") is not None
+                             and r["error_vs_reference"] <= 0.01 * floor)
+    write_csv(os.path.join(a.out, "work_precision.csv"), rows)
+
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for lab, *_ in INTEGRATORS:
+        for kind, marker in (("cfl", "o-"), ("rtol", "s--")):
+            pts = sorted((r["wall_s"], r["error_vs_reference"]) for r in rows
+                         if r["integrator"] == lab and r["setting"].startswith(kind) and r.get("error_vs_reference"))
+            if pts:
+                ax.loglog(*zip(*pts), marker, label=f"{lab} ({'fixed' if kind == 'cfl' else 'adaptive'})", ms=4)
+    if floor:
+        ax.axhline(floor, color="k", lw=1, label="spatial error (reference vs data)")
+        ax.axhline(0.01 * floor, color="k", lw=1, ls=":", label="1 % of it: tighter buys nothing")
+    ax.set_xlabel("wall time [s] (one thread)")
+    ax.set_ylabel(f"error vs reference: {ERROR_UNITS[case]}")
+    ax.set_title(f"{a.target} ({a.size}): work-precision", fontsize=9)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "work_precision.png"), dpi=120)
+
+    ok = sorted((r for r in rows if r["at_floor"]), key=lambda r: r["wall_s"])
+    lines = [f"# Work-precision: {a.target} ({about}), size {a.size}", "",
+             f"Settings: {' '.join(common)}. Reference: Verner 6(5), rtol = atol = 1e-10, cfl = 0.05. "
+             f"Error vs reference: {ERROR_UNITS[case]}. Fixed steps: dt = CFL x {unit:.4g} s.",
+             f"Spatial error (the reference against the data): {floor if floor is not None else 'no data at this length'}.",
+             "", "| member | verdict | wall [s] | steps | RHS evals | stability-limited | error vs reference | error vs data |",
+             "|---|---|---|---|---|---|---|---|"]
+    fmt = lambda v: "-" if v is None else f"{v:.3g}"
+    for r in sorted(rows, key=lambda r: (r["integrator"], r["wall_s"] or 0)):
+        lines.append(f"| {r['member']} | {r['verdict']} | {fmt(r['wall_s'])} | {r['steps']} | {r['rhs_evaluations']} | "
+                     f"{r['stability_limited_steps']} | {fmt(r.get('error_vs_reference'))} | {fmt(r.get('error_vs_data'))} |")
+    lines += ["", "Cheapest setting within 1 % of the spatial floor: " +
+              (f"{ok[0]['member']} ({ok[0]['wall_s']:.2f} s)" if ok else "none (or no data to set the floor)")]
+    with open(os.path.join(a.out, "work_precision.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+# ---------------------------------------------------------------------------------------------
+# alpha
+
+def alpha(a):
+    case, sets, alphas, about = target_settings(a)
+    record = dry_run(a, case, sets)
+    common = sets + probe_settings(sets) + physics_pins(case, record)
+    chosen = [i for i in INTEGRATORS if i[0] in (a.integrators or "pc,bs3,dp5").split(",")]
+    members = {f"{lab}_alpha{al}": [f"integrator={spec}", f"alpha={al}"] for lab, spec, *_ in chosen for al in alphas}
+    folders = run_members(a, case, common, members)
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(chosen), figsize=(5 * len(chosen), 4), sharey=True, squeeze=False)
+    column = "tip_uy" if case in ("oscillating-plate", "elastic-gate") else "surge_front_m"
+    rows = []
+    for name, folder in folders.items():
+        lab, al = name.split("_alpha")
+        verdict, reason, t_fail = judge(folder)
+        res = (read_record(folder).get("results") or {})
+        rows.append({"integrator": lab, "alpha": al, "verdict": verdict, "reason": reason, "t_fail_s": t_fail,
+                     **{k: v for k, v in res.items() if isinstance(v, (int, float))}, "wall_s": statistics(folder)["wall_s"]})
+        if member_status(folder) == "completed":
+            p = read_probes(folder)
+            ax = axes[0][[c[0] for c in chosen].index(lab)]
+            ax.plot(p["t"], p[column], label=f"α = {al}" + ("" if verdict == "stable" else f" ({reason})"))
+            ax.set_title(lab)
+    for ax in axes[0]:
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel(column)
+    fig.suptitle(f"{a.target} ({a.size}): artificial viscosity", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "alpha.png"), dpi=120)
+    write_csv(os.path.join(a.out, "alpha.csv"), rows)
+    keys = sorted({k for r in rows for k in r} - {"integrator", "alpha", "verdict", "reason", "t_fail_s", "wall_s"})
+    lines = [f"# Artificial viscosity: {a.target} ({about}), size {a.size}", "", f"Settings: {' '.join(common)}", "",
+             "| integrator | α | verdict | " + " | ".join(keys) + " |", "|---|---|---|" + "---|" * len(keys)]
+    for r in rows:
+        lines.append(f"| {r['integrator']} | {r['alpha']} | {r['verdict']} {r['reason']} | " +
+                     " | ".join("-" if r.get(k) is None else f"{r[k]:.4g}" for k in keys) + " |")
+    with open(os.path.join(a.out, "alpha.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+# ---------------------------------------------------------------------------------------------
+# reference runs
+
+def reference(a):
+    """The predictor-corrector at the paper's step (METHOD §6), one folder per case; two runs on
+    the same thread count give byte-identical probes.csv and frames."""
+    cases = [a.target] if a.target else ["gate-flow", "oscillating-plate", "elastic-gate"]
+    lines = [f"# Predictor-corrector reference runs, size {a.size}", "", "| case | dt [s] | status | wall [s] | results |",
+             "|---|---|---|---|---|"]
+    for case in cases:
+        _, sets, _, _ = target_settings(argparse.Namespace(**{**vars(a), "target": case}))
+        folder = os.path.join(a.out, case)
+        if member_status(folder) != "completed":
+            subprocess.run([a.sphfsi, "run", case, "--out", folder, "--overwrite", "--no-plot", "--quiet",
+                            "--threads", str(a.threads), "--integrator", "pc",
+                            *sum((["--set", s] for s in sets + [f"dt={PAPER_STEP[case]}"]), [])])
+        r = read_record(folder)
+        res = {k: round(v, 6) for k, v in (r.get("results") or {}).items() if isinstance(v, (int, float))}
+        lines.append(f"| {case} | {PAPER_STEP[case]} | {r['status']} | {r.get('wall_time_s', 0):.1f} | {json.dumps(res)} |")
+    with open(os.path.join(a.out, "reference.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("kind", choices=["stability", "work-precision", "alpha", "reference", "presets"])
+    ap.add_argument("target", nargs="?", default="")
+    ap.add_argument("--size", choices=["ci", "docs", "paper"], default="docs")
+    ap.add_argument("--out", default="")
+    ap.add_argument("--set", action="append", default=[], help="key=value for every member (repeatable)")
+    ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
+    ap.add_argument("--threads", type=int, default=1, help="threads of each reference run")
+    ap.add_argument("--alphas", default="", help="stability, alpha: a comma-separated subset of the alpha ladder")
+    ap.add_argument("--integrators", default="", help="a comma-separated subset of " + ",".join(i[0] for i in INTEGRATORS))
+    ap.add_argument("--max-cfl", type=float, default=4.0, help="stability: the highest rung of the CFL ladder")
+    ap.add_argument("--no-adaptive", action="store_true", help="stability: fixed steps only")
+    ap.add_argument("--quick", action="store_true", help="work-precision: six members only (the test suite)")
+    ap.add_argument("--sphfsi", default=os.environ.get("SPHFSI", os.path.join(ROOT, "build", "sphfsi")))
+    a = ap.parse_args()
+    if a.kind == "presets":
+        for name, (case, sets, _, _, about) in TARGETS.items():
+            print(f"{name:22s} {case:18s} {' '.join(sets):45s} {about}")
+        return
+    if a.kind != "reference" and a.target not in TARGETS:
+        ap.error(f"unknown target '{a.target}' (one of: {', '.join(TARGETS)})")
+    a.out = a.out or os.path.join("runs", "study", f"{a.kind}-{a.target or 'all'}-{a.size}")
+    os.makedirs(a.out, exist_ok=True)
+    {"stability": stability, "work-precision": work_precision, "alpha": alpha, "reference": reference}[a.kind](a)
+
+
+if __name__ == "__main__":
+    main()
