@@ -49,7 +49,7 @@ INTEGRATORS = [
 CFL_LADDER = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]
 RTOLS = ["1e-2", "1e-4", "1e-6"]
 
-PLATE = {"ci": ["dx=0.004", "t_end=0.05"], "docs": ["dx=0.004", "t_end=0.3"], "paper": ["t_end=0.6"]}
+PLATE = {"ci": ["dx=0.004", "t_end=0.05"], "docs": ["dx=0.004", "t_end=0.2"], "paper": ["t_end=0.6"]}
 GATE = {"ci": ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.004"],
         "docs": ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.04"],
         "paper": ["t_end=0.4"]}
@@ -110,7 +110,8 @@ def run_members(a, case, common, members):
             if not (member_status(os.path.join(base, n)) == "completed" or member_status(os.path.join(base, n)).startswith("failed"))}
     if todo:
         os.makedirs(base, exist_ok=True)
-        lines = [f'case = "{case}"', "", "[set]"] + [f'{k} = "{v}"' for k, v in (s.split("=", 1) for s in common)]
+        common = dict(s.split("=", 1) for s in common)  # a later setting wins
+        lines = [f'case = "{case}"', "", "[set]"] + [f'{k} = "{v}"' for k, v in common.items()]
         for name, sets in todo.items():
             lines += ["", "[[member]]", f'name = "{name}"'] + [f'{k} = "{v}"' for k, v in (s.split("=", 1) for s in sets)]
         sweep_file = os.path.join(a.out, "round.toml")
@@ -118,7 +119,7 @@ def run_members(a, case, common, members):
             f.write("\n".join(lines) + "\n")
         rc = subprocess.run([a.sphfsi, "sweep", sweep_file, "--out", base, "--jobs", str(a.jobs), "--threads", "1",
                              "--no-plot"]).returncode
-        if rc in (130, 143):
+        if rc not in (0, 4):  # 4: some members failed, which a stability study expects
             sys.exit(rc)
     return {n: os.path.join(base, n) for n in members}
 
@@ -254,7 +255,7 @@ def stability(a):
         if spec == "pc":
             continue
         for al in alphas:
-            for rt in RTOLS:
+            for rt in (a.rtols.split(",") if a.rtols else RTOLS):
                 adaptive[f"{lab}_alpha{al}_rtol{rt}"] = [f"integrator={spec}", f"alpha={al}", "dt=auto",
                                                          f"rtol={rt}", f"atol={rt}"]
     adaptive_folders = run_members(a, case, common, adaptive) if not a.no_adaptive else {}
@@ -508,6 +509,7 @@ def main():
     ap.add_argument("--alphas", default="", help="stability, alpha: a comma-separated subset of the alpha ladder")
     ap.add_argument("--integrators", default="", help="a comma-separated subset of " + ",".join(i[0] for i in INTEGRATORS))
     ap.add_argument("--max-cfl", type=float, default=4.0, help="stability: the highest rung of the CFL ladder")
+    ap.add_argument("--rtols", default="", help="stability: the adaptive runs' rtol ladder (default " + ",".join(RTOLS) + ")")
     ap.add_argument("--no-adaptive", action="store_true", help="stability: fixed steps only")
     ap.add_argument("--quick", action="store_true", help="work-precision: six members only (the test suite)")
     ap.add_argument("--sphfsi", default=os.environ.get("SPHFSI", os.path.join(ROOT, "build", "sphfsi")))

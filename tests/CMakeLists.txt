@@ -22,6 +22,8 @@ add_test(NAME cli COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 # Checkpoints, --resume after SIGKILL and SIGINT, damaged checkpoints, a full disk, 1 vs 2 threads.
 add_test(NAME restart COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.py $<TARGET_FILE:sphfsi>)
+# The integrator studies at CI size: outputs, and what must hold (docs/integrators.md).
+add_test(NAME study COMMAND ${SPHFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_study.py $<TARGET_FILE:sphfsi>)
 
 # Hostile input: the fuzz target over a corpus and deterministic mutations of it (bounded).
 add_executable(fuzz_corpus fuzz/corpus_driver.cpp fuzz/fuzz_case_input.cpp)

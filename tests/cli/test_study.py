@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""The integrator studies at CI size (`sphfsi study`): outputs well formed, and facts that must
+hold: every integrator stable at alpha = 1 and CFL 0.1; the instability criteria catch a run
+that fails; the predictor-corrector's error falls at second order with the step; a resumed
+study reuses its members. Usage: test_study.py PATH_TO_SPHFSI"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SPHFSI = None
+INTEGRATORS = ["pc", "heun-euler", "bs3", "ark436", "dp5", "verner6"]
+
+
+def study(*args):
+    r = subprocess.run([SPHFSI, "study", *args, "--jobs", "1"], capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise AssertionError(f"sphfsi study {' '.join(args)}: exit {r.returncode}\n{r.stderr[-3000:]}")
+    return r
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+class Study(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.out = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def outputs(self, folder, kind):
+        for ext in ("csv", "png", "md"):
+            path = os.path.join(folder, f"{kind}.{ext}")
+            self.assertTrue(os.path.getsize(path) > 0, path)
+        with open(os.path.join(folder, f"{kind}.png"), "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_every_integrator_stable_at_alpha_1_and_cfl_0_1(self):
+        out = os.path.join(self.out, "stab")
+        # The ladder up to 0.1 only: each integrator runs CFL 0.1 (and 0.05 only if 0.1 failed).
+        study("stability", "oscillating-plate", "--size", "ci", "--alphas", "1", "--max-cfl", "0.1",
+              "--no-adaptive", "--set", "t_end=0.02", "--out", out)
+        self.outputs(out, "stability")
+        table = rows(os.path.join(out, "stability.csv"))
+        self.assertEqual(sorted(r["integrator"] for r in table), sorted(INTEGRATORS))
+        for r in table:
+            self.assertEqual(float(r["max_stable_cfl"]), 0.1, r)
+        runs = rows(os.path.join(out, "stability_runs.csv"))
+        self.assertEqual(len(runs), len(INTEGRATORS))
+        for r in runs:
+            self.assertEqual(r["verdict"], "stable", r)
+            # Fixed steps: the step count is t_end / dt, rounded up to land on the probe times.
+            self.assertAlmostEqual(float(r["dt_s"]) * int(r["steps"]) / 0.02, 1.0, delta=0.1)
+
+    def test_search_finds_the_limit_and_names_the_failure(self):
+        # pc on the undamped plate: stable at small CFL numbers, unstable at some rung below 4,
+        # every rung between 0.2 and the first unstable one run and stable.
+        out = os.path.join(self.out, "pc0")
+        study("stability", "oscillating-plate", "--size", "ci", "--alphas", "0", "--integrators", "pc",
+              "--no-adaptive", "--out", out)
+        (row,) = rows(os.path.join(out, "stability.csv"))
+        best, fail = float(row["max_stable_cfl"]), float(row["first_unstable_cfl"])
+        self.assertGreaterEqual(best, 0.2)
+        self.assertGreater(fail, best)
+        self.assertIn(row["failure"], ("energy growth", "pairing", "left the domain", "non-finite"))
+        runs = {float(r["cfl"]): r for r in rows(os.path.join(out, "stability_runs.csv"))}
+        self.assertEqual(runs[fail]["verdict"], "unstable")
+        self.assertTrue(all(r["verdict"] == "stable" for c, r in runs.items() if c < fail))
+        # Run again: every member reused (nothing new under members/), the same table.
+        before = sorted(os.listdir(os.path.join(out, "members")))
+        study("stability", "oscillating-plate", "--size", "ci", "--alphas", "0", "--integrators", "pc",
+              "--no-adaptive", "--out", out)
+        self.assertEqual(sorted(os.listdir(os.path.join(out, "members"))), before)
+        self.assertEqual(rows(os.path.join(out, "stability.csv")), [row])
+
+    def test_work_precision_order_of_pc(self):
+        out = os.path.join(self.out, "wp")
+        study("work-precision", "oscillating-plate", "--size", "ci", "--quick", "--set", "t_end=0.02", "--out", out)
+        self.outputs(out, "work_precision")
+        table = {r["member"]: r for r in rows(os.path.join(out, "work_precision.csv"))}
+        e = lambda m: float(table[m]["error_vs_reference"])
+        steps = lambda m: int(table[m]["steps"])
+        # Second order: error ratio (h1 / h2)^2 for the effective steps t_end / steps.
+        order = math.log(e("pc_cfl0.2") / e("pc_cfl0.1")) / math.log(steps("pc_cfl0.1") / steps("pc_cfl0.2"))
+        self.assertGreater(order, 1.7)
+        self.assertLess(order, 2.5)
+        # BS3 (third order) at the same steps is more accurate than pc.
+        self.assertLess(e("bs3_cfl0.2"), e("pc_cfl0.2"))
+        self.assertLess(e("bs3_cfl0.1"), e("pc_cfl0.1"))
+        # An adaptive DP5 run reports how its steps were limited.
+        self.assertGreater(int(table["dp5_rtol1e-5"]["stability_limited_steps"]), 0)
+
+    def test_unknown_target(self):
+        r = subprocess.run([SPHFSI, "study", "stability", "no-such-case"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("unknown target 'no-such-case'", r.stderr)
+
+
+if __name__ == "__main__":
+    SPHFSI = os.path.abspath(sys.argv.pop(1))
+    unittest.main(verbosity=2)
