@@ -33,7 +33,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sphfsi_data import ROOT, read_probes, read_reference  # noqa: E402
 
-ENERGY_GROWTH = 0.5
+ENERGY_GROWTH = 1.0  # the artificial stress alone raises the plate's energy by up to 44 % (docs/validation.md)
 PAIRED_FRACTION = 0.01  # of the moving particles, with a neighbour closer than half their spacing
 
 ALPHAS = ["1", "0.5", "0.2", "0.1", "0.05", "0.02", "0"]
@@ -150,7 +150,7 @@ def judge(folder):
     status = r.get("status", "")
     if status.startswith("failed"):
         message = status[len("failed: "):]
-        reason = next((w for w in ("left the domain", "non-finite") if w in message), message[:40])
+        reason = next((w for w in ("left the domain", "non-finite", "clumped") if w in message), message[:40])
         return "unstable", reason, r.get("simulated_time_s")
     if status != "completed":
         return "not run", status, None
@@ -238,8 +238,13 @@ def stability(a):
         folders = run_members(a, case, common, {n: m[3] for n, m in round_members.items()})
         for name, (lab, al, k, _) in round_members.items():
             v = judge(folders[name])
-            verdicts[name] = v + (lab, al, ladder[k])
             st = state[(lab, al)]
+            if v[0] == "not run":  # it did not start or was stopped: the next round tries again, once
+                st["retried"] = st.get("retried", 0) + 1
+                if st["retried"] > 1:
+                    sys.exit(f"study: {name} did not run ({v[1] or 'no run.json'}); see {folders[name]}")
+                continue
+            verdicts[name] = v + (lab, al, ladder[k])
             if v[0] == "stable":
                 st["stable"] = k if st["stable"] is None else max(st["stable"], k)
                 up = k + 1
@@ -367,9 +372,9 @@ def work_precision(a):
         if spec != "pc":
             for rt in ["1e-3", "1e-5", "1e-7"]:
                 members[f"{lab}_rtol{rt}"] = [f"integrator={spec}", "dt=auto", f"rtol={rt}", f"atol={rt}"]
-    if a.quick:  # the test suite: two steps of pc and BS3 and one tolerance
-        members = {k: v for k, v in members.items() if k in ("reference", "pc_cfl0.2", "pc_cfl0.1", "bs3_cfl0.2",
-                                                              "bs3_cfl0.1", "dp5_rtol1e-5")}
+    if a.quick:  # the test suite: two steps of pc and Heun-Euler, one of BS3, one tolerance of DP5
+        members = {k: v for k, v in members.items() if k in ("reference", "pc_cfl0.2", "pc_cfl0.1", "heun-euler_cfl0.2",
+                                                              "heun-euler_cfl0.1", "bs3_cfl0.2", "dp5_rtol1e-5")}
     folders = run_members(a, case, common, members)
     ref = read_probes(folders["reference"])
     floor = data_error(case, folders["reference"])

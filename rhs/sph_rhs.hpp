@@ -184,7 +184,7 @@ template <int D> class SphRhs final : public OdeSystem {
   void rhs(Real, const Real* y, Real* ydot) override {
     const auto start = std::chrono::steady_clock::now();
     unpack(y);
-    neighbors_.update(position_, layout_.n_moving);
+    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
     target_.drdt = ydot + layout_.position_offset();
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
@@ -247,7 +247,7 @@ template <int D> class SphRhs final : public OdeSystem {
   void finish_stage(Real, Real* y) override {
     if (!summation_pass_) return;
     unpack(y);
-    neighbors_.update(position_, layout_.n_moving);
+    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
     target_.drhodt = y + layout_.density_offset();
     summation_pass_->run(neighbors_, fields_);
   }
@@ -366,6 +366,17 @@ template <int D> class SphRhs final : public OdeSystem {
     }
   }
 
+  /// A weakly compressible fluid or an elastic solid keeps its density within a few per cent, so
+  /// its number of neighbour pairs cannot grow several-fold: when it does, particles have
+  /// clumped (a numerical instability). Stopped here, before the pair loops turn quadratic.
+  void check_clumping() {
+    const std::size_t pairs = neighbors_.total_pairs();
+    if (first_pairs_ == 0) first_pairs_ = pairs;
+    if (pairs > 4 * first_pairs_)
+      throw DivergenceError("particles clumped: " + std::to_string(pairs) + " neighbour pairs, over 4 times the " +
+                            std::to_string(first_pairs_) + " of the first list");
+  }
+
   /// Finds the largest acceleration (for the force step limit) and stops a diverging run.
   void check_rates(const Real* ydot) {
     Real a_max = 0.0;
@@ -387,6 +398,7 @@ template <int D> class SphRhs final : public OdeSystem {
   std::vector<Real> smoothing_length_;  // per particle
   std::vector<Real> inverse_smoothing_length_, kernel_normalisation_;  // variable spacing only
   Real min_smoothing_length_ = 0.0;
+  std::size_t first_pairs_ = 0;  // neighbour pairs of the first list this run built
   std::vector<Vec<D>> normal_;          // interface normals (zero elsewhere)
   std::vector<char> on_interface_;
   EquationOfState eos_, solid_eos_;

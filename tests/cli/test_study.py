@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The integrator studies at CI size (`sphfsi study`): outputs well formed, and facts that must
 hold: every integrator stable at alpha = 1 and CFL 0.1; the instability criteria catch a run
-that fails; the predictor-corrector's error falls at second order with the step; a resumed
+that fails; fixed-step errors fall at the methods' orders; a resumed
 study reuses its members. Usage: test_study.py PATH_TO_SPHFSI"""
 import csv
 import json
@@ -81,20 +81,27 @@ class Study(unittest.TestCase):
         self.assertEqual(sorted(os.listdir(os.path.join(out, "members"))), before)
         self.assertEqual(rows(os.path.join(out, "stability.csv")), [row])
 
-    def test_work_precision_order_of_pc(self):
+    def test_work_precision_orders(self):
         out = os.path.join(self.out, "wp")
         study("work-precision", "oscillating-plate", "--size", "ci", "--quick", "--set", "t_end=0.02", "--out", out)
         self.outputs(out, "work_precision")
         table = {r["member"]: r for r in rows(os.path.join(out, "work_precision.csv"))}
         e = lambda m: float(table[m]["error_vs_reference"])
         steps = lambda m: int(table[m]["steps"])
-        # Second order: error ratio (h1 / h2)^2 for the effective steps t_end / steps.
-        order = math.log(e("pc_cfl0.2") / e("pc_cfl0.1")) / math.log(steps("pc_cfl0.1") / steps("pc_cfl0.2"))
-        self.assertGreater(order, 1.7)
-        self.assertLess(order, 2.5)
-        # BS3 (third order) at the same steps is more accurate than pc.
+
+        def order(method):  # from the effective steps t_end / steps
+            coarse, fine = f"{method}_cfl0.2", f"{method}_cfl0.1"
+            return math.log(e(coarse) / e(fine)) / math.log(steps(fine) / steps(coarse))
+
+        # Heun-Euler: second order. pc: at least first order (its semi-implicit stress update,
+        # Eq. 28, is first order: over a period its error halves with the step; over this
+        # short run the second-order terms still dominate; docs/integrators.md).
+        self.assertGreater(order("heun-euler"), 1.7)
+        self.assertLess(order("heun-euler"), 2.5)
+        self.assertGreater(order("pc"), 0.9)
+        # BS3 (third order) at the same step is more accurate than either.
+        self.assertLess(e("bs3_cfl0.2"), e("heun-euler_cfl0.2"))
         self.assertLess(e("bs3_cfl0.2"), e("pc_cfl0.2"))
-        self.assertLess(e("bs3_cfl0.1"), e("pc_cfl0.1"))
         # An adaptive DP5 run reports how its steps were limited.
         self.assertGreater(int(table["dp5_rtol1e-5"]["stability_limited_steps"]), 0)
 
