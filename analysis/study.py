@@ -82,7 +82,8 @@ PAPER_STEP = {"gate-flow": "2e-5", "elastic-gate": "3e-6", "oscillating-plate": 
 
 def target_settings(a):
     case, sets, sizes, alphas, about = TARGETS[a.target]
-    return case, sets + sizes[a.size] + a.set, alphas, about
+    merged = dict(s.split("=", 1) for s in sets + sizes[a.size] + a.set)  # a later setting wins
+    return case, [f"{k}={v}" for k, v in merged.items()], alphas, about
 
 
 def probe_settings(sets):
@@ -502,8 +503,14 @@ def reference(a):
     print("\n".join(lines))
 
 
+class OneLineErrors(argparse.ArgumentParser):
+    def error(self, message):  # bad input: one line, exit 2, like the rest of sphfsi
+        print(f"sphfsi study: error: {message} (see sphfsi study --help)", file=sys.stderr)
+        sys.exit(2)
+
+
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = OneLineErrors(prog="sphfsi study", description=__doc__.split("\n")[0])
     ap.add_argument("kind", choices=["stability", "work-precision", "alpha", "reference", "presets"])
     ap.add_argument("target", nargs="?", default="")
     ap.add_argument("--size", choices=["ci", "docs", "paper"], default="docs")

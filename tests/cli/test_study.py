@@ -108,7 +108,7 @@ class Study(unittest.TestCase):
     def test_unknown_target(self):
         r = subprocess.run([SPHFSI, "study", "stability", "no-such-case"], capture_output=True, text=True)
         self.assertEqual(r.returncode, 2)
-        self.assertIn("unknown target 'no-such-case'", r.stderr)
+        self.assertIn("sphfsi study: error: unknown target 'no-such-case'", r.stderr)
 
 
 if __name__ == "__main__":
