@@ -17,8 +17,8 @@ DIR/KIND.png and DIR/KIND.md (DIR: --out, default runs/study/KIND-TARGET-SIZE).
 
 A run is unstable when it diverges (non-finite rates, a particle leaves the domain: exit 3), when
 its total energy rises above (1 + ENERGY_GROWTH) times the initial one, or when two particles of
-more than PAIRED_FRACTION of the particles have a neighbour of their body closer than half their
-initial spacing (probes total_energy_J_per_m and paired_fraction, written every probe interval).
+more than PAIRED_FRACTION of the solid particles have a neighbour of their body closer than half
+their initial spacing (probes total_energy_J_per_m and paired_fraction, written every probe interval).
 """
 import argparse
 import csv
@@ -34,7 +34,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sphfsi_data import ROOT, read_probes, read_reference  # noqa: E402
 
 ENERGY_GROWTH = 1.0  # the artificial stress alone raises the plate's energy by up to 44 % (docs/validation.md)
-PAIRED_FRACTION = 0.01  # of the moving particles, with a neighbour closer than half their spacing
+PAIRED_FRACTION = 0.01  # of the solid particles, with a neighbour closer than half their spacing
 
 ALPHAS = ["1", "0.5", "0.2", "0.1", "0.05", "0.02", "0"]
 # label, --integrator, order, new right-hand-side evaluations per step
@@ -308,7 +308,7 @@ def stability(a):
     lines = [f"# Stability: {a.target} ({about}), size {a.size}", "",
              f"Settings: {' '.join(common)}; fixed step dt = CFL x {unit:.4g} s (h_min / c). "
              f"Unstable: diverged, total energy above {1 + ENERGY_GROWTH:g} x the initial, or more than "
-             f"{100 * PAIRED_FRACTION:g} % of the particles closer than half their spacing to a neighbour. CFL ladder searched: {', '.join(f'{c:g}' for c in ladder)}.", "",
+             f"{100 * PAIRED_FRACTION:g} % of the solid particles closer than half their spacing to a neighbour. CFL ladder searched: {', '.join(f'{c:g}' for c in ladder)}.", "",
              "Largest stable CFL number (first unstable rung, and why):", "",
              "| integrator | " + " | ".join(f"α = {al}" for al in alphas) + " |", "|---|" + "---|" * len(alphas)]
     for lab in labs:

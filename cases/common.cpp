@@ -221,7 +221,10 @@ template <int D> void add_stability_probes(Scene<D>& s) {
                       }});
   s.probes.push_back({"paired_fraction", [](const ProbeContext<D>& c) {
                         const auto d = nearest_neighbour_distance(c);
-                        return Real(std::count_if(d.begin(), d.end(), [](Real r) { return r < 0.5; })) / Real(d.size());
+                        Index solid = 0, paired = 0;
+                        for (std::size_t i = 0; i < d.size(); ++i)
+                          if (c.scene.particles.kind[i] == Kind::solid) ++solid, paired += d[i] < 0.5;
+                        return solid > 0 ? Real(paired) / Real(solid) : 0.0;
                       }});
 }
 

@@ -41,9 +41,11 @@ void add_tip_probes(Scene<2>& s, const std::vector<Index>& tip);
 /// kinetic_energy_J_per_m, elastic_energy_J_per_m (solid bodies: V (S:S / (4 G) + P^2 / (2 K))),
 /// total_energy_J_per_m (those two, the fluid's compression energy V P^2 / (2 rho0 c0^2) and the
 /// potential energy in the body force), min_pair_distance_over_dx (the closest two moving
-/// particles of one body, over their initial spacing) and paired_fraction (the fraction of
-/// moving particles with a neighbour of their body closer than half their spacing: pairing and
-/// clumping raise it, where one pair squeezed in a corner would not). Energies per unit width in 2D.
+/// particles of one body, over their initial spacing) and paired_fraction (the fraction of the
+/// solid particles with a neighbour of their body closer than half their spacing: the tensile
+/// instability's pairing raises it, where one pair squeezed in a corner would not; fluid pairs at
+/// a sharp gate edge are an artefact of coarse runs, not an instability, and are left out).
+/// Energies per unit width in 2D.
 template <int D> void add_stability_probes(Scene<D>& s);
 /// Fluid particles inside the solid: those whose nearest solid particle (within the kernel
 /// support) is an interior one, or a surface one (colour gradient |grad c| > 0.3 / h) that the
