@@ -31,7 +31,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sphfsi_data import ROOT, read_probes, read_reference  # noqa: E402
+from sphfsi_data import ROOT, read_probes  # noqa: E402
 
 ENERGY_GROWTH = 1.0  # the artificial stress alone raises the plate's energy by up to 44 % (docs/validation.md)
 PAIRED_FRACTION = 0.01  # of the solid particles, with a neighbour closer than half their spacing
@@ -83,7 +83,7 @@ PAPER_STEP = {"gate-flow": "2e-5", "elastic-gate": "3e-6", "oscillating-plate": 
 def target_settings(a):
     case, sets, sizes, alphas, about = TARGETS[a.target]
     merged = dict(s.split("=", 1) for s in sets + sizes[a.size] + a.set)  # a later setting wins
-    return case, [f"{k}={v}" for k, v in merged.items()], alphas, about
+    return case, [f"{k}={v}" for k, v in merged.items()], a.alphas.split(",") if a.alphas else alphas, about
 
 
 def probe_settings(sets):
@@ -139,7 +139,7 @@ def dry_run(a, case, sets):
     return read_record(folder)
 
 
-def physics_pins(case, record):
+def physics_pins(record):
     """Settings that keep the physics the same whatever the step: the barrier's dt_b is set by
     the default step, so it is pinned to the value the default gives."""
     return [f"barrier_dt={record['barrier_step_s']:.9g}"] if "barrier_step_s" in record else []
@@ -181,10 +181,6 @@ def statistics(folder):
             "accuracy_limited_steps": s.get("accuracy_limited_steps"), "rejected_error": s.get("rejected_error")}
 
 
-def label_of(spec):
-    return next(lab for lab, sp, *_ in INTEGRATORS if sp == spec)
-
-
 def write_csv(path, rows):
     keys = list(rows[0])
     for r in rows[1:]:
@@ -207,12 +203,10 @@ def pyplot():
 
 def stability(a):
     case, sets, alphas, about = target_settings(a)
-    if a.alphas:
-        alphas = a.alphas.split(",")
     integrators = [i for i in INTEGRATORS if not a.integrators or i[0] in a.integrators.split(",")]
     record = dry_run(a, case, sets)
     unit = record["unit_cfl_step_s"]
-    common = sets + probe_settings(sets) + physics_pins(case, record)
+    common = sets + probe_settings(sets) + physics_pins(record)
     ladder = [c for c in CFL_LADDER if c <= a.max_cfl]
 
     def fixed_name(lab, alpha, cfl):
@@ -364,7 +358,7 @@ def work_precision(a):
     case, sets, _, about = target_settings(a)
     record = dry_run(a, case, sets)
     unit = record["unit_cfl_step_s"]
-    common = sets + probe_settings(sets) + physics_pins(case, record)
+    common = sets + probe_settings(sets) + physics_pins(record)
     members = {"reference": ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10", "cfl=0.05"]}
     fixed = [0.4, 0.2, 0.1, 0.05]
     for lab, spec, *_ in INTEGRATORS:
@@ -440,7 +434,7 @@ def work_precision(a):
 def alpha(a):
     case, sets, alphas, about = target_settings(a)
     record = dry_run(a, case, sets)
-    common = sets + probe_settings(sets) + physics_pins(case, record)
+    common = sets + probe_settings(sets) + physics_pins(record)
     chosen = [i for i in INTEGRATORS if i[0] in (a.integrators or "pc,bs3,dp5").split(",")]
     members = {f"{lab}_alpha{al}": [f"integrator={spec}", f"alpha={al}"] for lab, spec, *_ in chosen for al in alphas}
     folders = run_members(a, case, common, members)
@@ -470,10 +464,11 @@ def alpha(a):
     write_csv(os.path.join(a.out, "alpha.csv"), rows)
     keys = sorted({k for r in rows for k in r} - {"integrator", "alpha", "verdict", "reason", "t_fail_s", "wall_s"})
     lines = [f"# Artificial viscosity: {a.target} ({about}), size {a.size}", "", f"Settings: {' '.join(common)}", "",
-             "| integrator | α | verdict | " + " | ".join(keys) + " |", "|---|---|---|" + "---|" * len(keys)]
+             "| " + " | ".join(["integrator", "α", "verdict", *keys]) + " |", "|---" * (3 + len(keys)) + "|"]
     for r in rows:
-        lines.append(f"| {r['integrator']} | {r['alpha']} | {r['verdict']} {r['reason']} | " +
-                     " | ".join("-" if r.get(k) is None else f"{r[k]:.4g}" for k in keys) + " |")
+        cells = [r["integrator"], r["alpha"], f"{r['verdict']} {r['reason']}".strip()]
+        cells += ["-" if r.get(k) is None else f"{r[k]:.4g}" for k in keys]
+        lines.append("| " + " | ".join(cells) + " |")
     with open(os.path.join(a.out, "alpha.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
