@@ -172,3 +172,22 @@ TEST_CASE("penetration count: a fluid particle behind the solid's surface counts
   CHECK(count({2.5 * DX, 5.0 * DX}) == 1.0);    // deep inside
   CHECK(count({5.2 * DX, 5.0 * DX}) == 0.0);    // beyond the far face (no fluid there, still outside)
 }
+
+TEST_CASE("particles that clump stop the run with a divergence error", "[rhs]") {
+  Scene<2> s = fluid_beside_solid(5, false, false);
+  SphRhs<2> rhs(s);
+  std::vector<Real> y(rhs.size()), ydot(rhs.size());
+  rhs.initial_state(y.data());
+  rhs.rhs(0.0, y.data(), ydot.data());  // the first list: the reference count of pairs
+  REQUIRE_NOTHROW(rhs.rhs(0.0, y.data(), ydot.data()));
+  // Every moving particle gathered within half a spacing of one point: all are neighbours.
+  for (Index i = 0; i < s.n_moving; ++i)
+    rhs.layout().position(y.data(), i) = Vec<2>(0.5 * DX * std::cos(0.1 * double(i)), 5 * DX + 0.005 * DX * double(i));
+  std::string message;
+  try {
+    rhs.rhs(0.0, y.data(), ydot.data());
+  } catch (const DivergenceError& e) {
+    message = e.what();
+  }
+  CHECK_THAT(message, Catch::Contains("particles clumped"));
+}
