@@ -20,6 +20,7 @@ void declare_common_parameters(Parameters& p) {
   p.real("checkpoint_minutes", 10.0, "min", "wall-clock time between checkpoints (0: none by the clock)", C::non_negative);
   p.integer("checkpoint_keep", 3, "checkpoints kept in DIR/checkpoints (the newest)");
   p.text("integrator", "pc", "pc or erk:TABLE_NAME (an ARKode explicit Butcher table)");
+  p.integer("substeps", 1, "pc multi-rate: solid sub-steps per fluid step dt (1: single-rate; 0: as many as the solid's stability limit needs)", C::non_negative);
   p.real("rtol", 1e-4, "", "relative tolerance of adaptive ERK runs", C::positive);
   p.real("atol", 1e-4, "", "absolute tolerance of adaptive ERK runs, in units of each field's scale (dx, sqrt(g H), rho0)", C::positive);
   p.real("cfl", 0.2, "", "C_cfl of the step limit dt <= C_cfl h / (c0 + |v|max)", C::positive);

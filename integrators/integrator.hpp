@@ -15,7 +15,8 @@ struct IntegratorStats {
   long error_failures = 0;     // rejected by the error test
   long stability_limited = 0;  // accepted steps whose size the stability limit set
   long accuracy_limited = 0;   // accepted steps whose size the error controller set
-  long rhs_evaluations = 0;
+  long rhs_evaluations = 0;    // of the whole system (multi-rate: of its slow part)
+  long fast_evaluations = 0;   // of the fast part alone (multi-rate)
   double last_step = 0.0;      // [s]
 };
 
@@ -30,6 +31,7 @@ using StopRequest = std::function<bool()>;
 struct IntegratorSettings {
   std::string spec = "pc";  // "pc" or "erk:TABLE_NAME"
   double fixed_step = 0.0;  // > 0: fixed step [s]; 0: CFL limit (pc) or adaptive (erk)
+  int substeps = 1;         // pc: fast sub-steps per step (multi-rate); 0: from the stability limits
   double rtol = 1e-4;
   double atol = 1e-4;       // times each component's natural scale
 };

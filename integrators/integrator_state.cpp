@@ -11,6 +11,7 @@ template <class Stats, class F> void for_each_stat(Stats& s, F&& f) {
   f("stability_limited", s.stability_limited);
   f("accuracy_limited", s.accuracy_limited);
   f("rhs_evaluations", s.rhs_evaluations);
+  f("fast_evaluations", s.fast_evaluations);
 }
 }  // namespace
 
@@ -21,7 +22,11 @@ void save_stats(const IntegratorStats& stats, IntegratorState& state) {
 
 IntegratorStats restore_stats(const IntegratorState& state) {
   IntegratorStats s;
-  for_each_stat(s, [&](const char* name, long& v) { v = long(state.at(std::string("stats.") + name)); });
+  // A statistic a checkpoint of an older version lacks starts at 0.
+  for_each_stat(s, [&](const char* name, long& v) {
+    const auto it = state.find(std::string("stats.") + name);
+    v = it == state.end() ? 0 : long(it->second);
+  });
   s.last_step = state.at("stats.last_step");
   return s;
 }

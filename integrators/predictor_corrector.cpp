@@ -1,5 +1,6 @@
 #include "integrators/predictor_corrector.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -11,6 +12,52 @@ void PredictorCorrector::initialize(OdeSystem& system, double t0, Real* y) {
   t0_ = t_ = t0;
   rate_.assign(system.size(), 0.0);
   half_.assign(system.size(), 0.0);
+  if (multirate()) {
+    if (!system.has_fast_part()) throw InputError("multi-rate pc (substeps != 1) needs a system with a fast part");
+    slow_.assign(system.size(), 0.0);
+    fast_.assign(system.size(), 0.0);
+  }
+}
+
+void PredictorCorrector::evaluate_start() {
+  if (!multirate()) {
+    system_->rhs(t_, y_, rate_.data());
+    return;
+  }
+  system_->rhs_fast(t_, y_, fast_.data());
+  system_->rhs_slow(t_, y_, slow_.data());
+  const std::size_t n = rate_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) rate_[k] = slow_[k] + fast_[k];
+}
+
+void PredictorCorrector::multirate_step(double dt, int m) {
+  // Predictor: the whole system's rate at y_n; then the slow rate at the midpoint, held.
+  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data());
+  system_->finish_stage(t_ + 0.5 * dt, half_.data());
+  system_->rhs_slow(t_ + 0.5 * dt, half_.data(), slow_.data());
+  // Corrector: m predictor-corrector sub-steps of z' = slow + f_fast(z) from y_n, in place. The
+  // first sub-step reuses f_fast(y_n); increment() reads the fast part's last evaluation, which
+  // is of the sub-step's own starting state.
+  const std::size_t n = rate_.size();
+  const double h = dt / m;
+  for (int k = 0; k < m; ++k) {
+    const double t = t_ + k * h;
+    if (k > 0) system_->rhs_fast(t, y_, fast_.data());
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < n; ++c) rate_[c] = slow_[c] + fast_[c];
+    system_->increment(y_, 0.5 * h, rate_.data(), half_.data());
+    system_->rhs_fast(t + 0.5 * h, half_.data(), fast_.data());
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < n; ++c) rate_[c] = slow_[c] + fast_[c];
+    system_->increment(y_, h, rate_.data(), y_);
+  }
+  system_->finish_stage(t_ + dt, y_);
+  stats_.rhs_evaluations += 2;
+  stats_.fast_evaluations += 2 * m;
+  ++stats_.steps;
+  ++stats_.attempts;
+  stats_.last_step = dt;
 }
 
 void PredictorCorrector::step(double dt) {
@@ -45,7 +92,7 @@ bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
     double t_next;
     bool on_lattice = false;
     try {
-      system_->rhs(t_, y_, rate_.data());
+      evaluate_start();
       if (fixed_step_ > 0.0) {
         // Fixed steps sit on t0 + k dt (no drift); an output time between two of them gets a
         // shortened step to it, and the next step goes on to the lattice point.
@@ -54,11 +101,17 @@ bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
         t_next = on_lattice ? lattice : t_out;
         if (std::abs(t_next - t_out) <= land * fixed_step_) t_next = t_out;
       } else {
-        const double dt = system_->max_stable_step(t_, y_);
+        const double dt = multirate() ? system_->max_slow_step(t_, y_) : system_->max_stable_step(t_, y_);
         ++stats_.stability_limited;
         t_next = t_ + dt >= t_out - land * dt ? t_out : t_ + dt;
       }
-      step(t_next - t_);
+      const double dt = t_next - t_;
+      if (multirate()) {
+        const int m = substeps_ > 0 ? substeps_ : std::max(1, int(std::ceil(dt / system_->max_stable_step(t_, y_) - 1e-9)));
+        multirate_step(dt, m);
+      } else {
+        step(dt);
+      }
     } catch (const DivergenceError& e) {
       std::ostringstream msg;
       msg << e.what() << " (pc step " << stats_.steps + 1 << ", t = " << t_ << " s)";

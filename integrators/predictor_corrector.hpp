@@ -9,27 +9,40 @@ namespace sphfsi {
 ///   y_half = y_n + dt/2 f(t_n, y_n);   y_{n+1} = y_n + dt f(t_n + dt/2, y_half)
 /// (the system may make the increments semi-implicit and recompute fields after each stage).
 /// Fixed dt, or the CFL-type limit of the system evaluated at the start of each step.
+///
+/// Multi-rate (substeps != 1, for a system with a fast part): the slow rate is evaluated at
+/// y_n and at the predicted midpoint as above, and held while the fast part is sub-cycled with
+/// the same predictor-corrector over m sub-steps of dt/m (the classic solid sub-cycling):
+///   y_half = y_n + dt/2 (f_s + f_f)(y_n);   z' = f_s(y_half) + f_f(z), z(t_n) = y_n -> y_{n+1}.
+/// Second order; 2 slow and 2m fast evaluations a step. dt is then the slow part's limit (or the
+/// fixed step), and m given or, with substeps = 0, ceil(dt / the full system's limit).
 class PredictorCorrector final : public Integrator {
  public:
-  explicit PredictorCorrector(double fixed_step) : fixed_step_(fixed_step) {}
+  explicit PredictorCorrector(double fixed_step, int substeps = 1) : fixed_step_(fixed_step), substeps_(substeps) {}
   void initialize(OdeSystem& system, double t0, Real* y) override;
   bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
   IntegratorState save() const override;
   void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
   double time() const override { return t_; }
   IntegratorStats stats() const override { return stats_; }
-  std::string name() const override { return "pc"; }
+  std::string name() const override { return substeps_ == 1 ? "pc" : "pc-multirate"; }
   int order() const override { return 2; }
 
  private:
   void step(double dt);
+  void multirate_step(double dt, int substeps);
+  /// The rate at (t_, y_) into rate_ (and its parts into slow_, fast_ when multi-rate).
+  void evaluate_start();
+  bool multirate() const { return substeps_ != 1; }
 
   double fixed_step_;
+  int substeps_;
   OdeSystem* system_ = nullptr;
   Real* y_ = nullptr;
   double t0_ = 0.0, t_ = 0.0;
   long fixed_steps_taken_ = 0;  // t = t0 + k dt exactly for fixed steps (no drift)
   std::vector<Real> rate_, half_;
+  std::vector<Real> slow_, fast_;  // multi-rate only
   IntegratorStats stats_;
 };
 

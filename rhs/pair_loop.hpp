@@ -49,9 +49,15 @@ template <int D, class Kernel> struct PairMeanSmoothing {
   }
 };
 
+constexpr unsigned kind_bit(Kind k) { return 1u << unsigned(k); }
+constexpr unsigned all_kinds = ~0u;
+
+/// Sums the terms over the neighbours of particles [begin, end) whose kind is in neighbor_kinds
+/// (bit k set for Kind k), then stores them.
 template <int D, class Smoothing, class Store, class... Terms>
-void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, const Smoothing& kernel_in,
-                  const ParticleFields<D>& f_in, const Store& store, const Terms&... terms) {
+void gather_pairs(Index begin, Index end, unsigned neighbor_kinds, const NeighborList<D>& neighbors,
+                  const Smoothing& kernel_in, const ParticleFields<D>& f_in, const Store& store,
+                  const Terms&... terms) {
   // Local copies: the compiler then knows nothing in the loop writes to them.
   const Smoothing kernel = kernel_in;
   const ParticleFields<D> f = f_in;
@@ -63,6 +69,7 @@ void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, cons
     const Vec<D> r_i = f.r[i];
     for (const Index* it = neighbors.begin(i); it != neighbors.end(i); ++it) {
       const Index j = *it;
+      if (!(neighbor_kinds >> unsigned(f.kind[j]) & 1u)) continue;
       PairGeom<D> g;
       g.r_ij = r_i - f.r[j];
       const Real d2 = g.r_ij.squaredNorm();
@@ -88,25 +95,11 @@ void gather_pairs(Index begin, Index end, const NeighborList<D>& neighbors, cons
   }
 }
 
-/// A pair term restricted to neighbours of some kinds (e.g. a solid's strain rate from solid
-/// neighbours only); the mask has bit k set for Kind k.
-template <class Term> struct AmongKinds {
-  Term term;
-  unsigned kinds;
-  template <int D>
-  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
-    if (kinds >> unsigned(f.kind[j]) & 1u) term.interact(i, j, g, f, acc);
-  }
-  template <int D> void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const
-    requires requires(const Term& t, const ParticleFields<D>& ff, RateAccumulator<D>& a) { t.finish(i, ff, a); } {
-    term.finish(i, f, acc);
-  }
-};
-constexpr unsigned kind_bit(Kind k) { return 1u << unsigned(k); }
-
 /// One fused sweep over a range of particles with a fixed set of terms, behind a virtual call
-/// so the right-hand side can hold the passes a scene asked for.
+/// so the right-hand side can hold the passes a scene asked for. Only neighbours of the kinds in
+/// neighbor_kinds take part (e.g. a solid's own stress waves from its solid neighbours alone).
 template <int D> struct PairPass {
+  unsigned neighbor_kinds = all_kinds;
   virtual ~PairPass() = default;
   virtual void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const = 0;
 };
@@ -122,7 +115,7 @@ struct TermsPass final : PairPass<D> {
       : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {}
 
   void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const override {
-    std::apply([&](const auto&... t) { gather_pairs<D>(begin, end, neighbors, kernel, f, store, t...); },
+    std::apply([&](const auto&... t) { gather_pairs<D>(begin, end, this->neighbor_kinds, neighbors, kernel, f, store, t...); },
                terms);
   }
 };

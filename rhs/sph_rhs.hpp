@@ -66,6 +66,14 @@ template <int D> struct StoreSolidRates {
     target->spin[k] = acc.spin;
   }
 };
+/// Adds the solid's coupling to the fluid (and its body force) to the rates its own sweep stored.
+template <int D> struct AddSolidCouplingRates {
+  const RateTarget<D>* target;
+  void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const {
+    StateLayout<D>::vec(target->dvdt, i) += acc.dvdt;
+    target->drhodt[i] += acc.drhodt;
+  }
+};
 /// Stores a density rate only (walls), or a density itself (summation).
 template <int D> struct StoreDensityRate {
   const RateTarget<D>* target;
@@ -182,30 +190,44 @@ template <int D> class SphRhs final : public OdeSystem {
   const std::vector<Vec<D>>& normals() const { return normal_; }
 
   void rhs(Real, const Real* y, Real* ydot) override {
-    const auto start = std::chrono::steady_clock::now();
-    unpack(y);
-    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
-    target_.drdt = ydot + layout_.position_offset();
-    target_.dvdt = ydot + layout_.velocity_offset();
-    target_.drhodt = ydot + layout_.density_offset();
-    target_.dSdt = ydot + layout_.stress_offset();
-    update_normals();
+    const auto start = begin_evaluation(y, ydot);
     for (const auto& pass : passes_) pass->run(neighbors_, fields_);
-    hold_clamped(ydot);
-    check_rates(ydot);
-    ++evaluations_;
-    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (solid_internal_pass_) solid_internal_pass_->run(neighbors_, fields_);
+    if (solid_coupling_pass_) solid_coupling_pass_->run(neighbors_, fields_);
+    end_evaluation(ydot, start);
   }
 
-  Real max_stable_step(Real, const Real* y) override {
-    Real v_max = 0.0;
-    const Index M = layout_.n_moving;
-#pragma omp parallel for schedule(static) reduction(max : v_max)
-    for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
-    const Real c = signal_speed();
-    const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
-    return limits_.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
+  /// The multi-rate split: the fast part is the solid's own stress waves (its solid-solid
+  /// sums), the slow part everything else (the fluid, the walls, the solid's coupling to the
+  /// fluid, gravity). rhs = rhs_slow + rhs_fast up to rounding.
+  bool has_fast_part() const override { return bool(solid_internal_pass_) && scene_.has_fluid(); }
+  void rhs_fast(Real, const Real* y, Real* ydot) override {
+    const auto start = begin_evaluation(y, ydot);
+    const Index F = layout_.solid_begin, M = layout_.n_moving, N = layout_.n_total;
+    std::fill(target_.drdt, target_.drdt + D * F, 0.0);
+    std::fill(target_.dvdt, target_.dvdt + D * F, 0.0);
+    std::fill(target_.drhodt, target_.drhodt + F, 0.0);
+    std::fill(target_.drhodt + M, target_.drhodt + N, 0.0);
+    solid_internal_pass_->run(neighbors_, fields_);
+    end_evaluation(ydot, start);
   }
+  void rhs_slow(Real, const Real* y, Real* ydot) override {
+    const auto start = begin_evaluation(y, ydot);
+    const Index F = layout_.solid_begin, M = layout_.n_moving;
+    for (const auto& pass : passes_) pass->run(neighbors_, fields_);
+    std::fill(target_.drdt + D * F, target_.drdt + D * M, 0.0);
+    std::fill(target_.dvdt + D * F, target_.dvdt + D * M, 0.0);
+    std::fill(target_.drhodt + F, target_.drhodt + M, 0.0);
+    std::fill(target_.dSdt, ydot + size(), 0.0);
+    if (solid_coupling_pass_) solid_coupling_pass_->run(neighbors_, fields_);
+    end_evaluation(ydot, start);
+  }
+  /// The slow part's limit: the fluid's sound speed in place of the solid's waves.
+  Real max_slow_step(Real t, const Real* y) override {
+    return max_step(t, y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed());
+  }
+
+  Real max_stable_step(Real t, const Real* y) override { return max_step(t, y, signal_speed()); }
 
   /// The fastest wave of the scene: the fluid's sound speed or the solid's P wave.
   Real signal_speed() const {
@@ -258,6 +280,35 @@ template <int D> class SphRhs final : public OdeSystem {
   std::size_t neighbor_pairs() const { return neighbors_.total_pairs(); }
 
  private:
+  /// What every evaluation does first: the fields of y, the neighbour list, the normals.
+  std::chrono::steady_clock::time_point begin_evaluation(const Real* y, Real* ydot) {
+    const auto start = std::chrono::steady_clock::now();
+    unpack(y);
+    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
+    target_.drdt = ydot + layout_.position_offset();
+    target_.dvdt = ydot + layout_.velocity_offset();
+    target_.drhodt = ydot + layout_.density_offset();
+    target_.dSdt = ydot + layout_.stress_offset();
+    update_normals();
+    return start;
+  }
+  void end_evaluation(Real* ydot, std::chrono::steady_clock::time_point start) {
+    hold_clamped(ydot);
+    check_rates(ydot);
+    ++evaluations_;
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  /// The explicit limits (METHOD §5a) for waves of speed c, from the rates of the last evaluation.
+  Real max_step(Real, const Real* y, Real c) const {
+    Real v_max = 0.0;
+    const Index M = layout_.n_moving;
+#pragma omp parallel for schedule(static) reduction(max : v_max)
+    for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
+    const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
+    return limits_.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
+  }
+
   template <class Kernel> void choose_smoothing() {
     if (scene_.variable_spacing()) {
       PairMeanSmoothing<D, Kernel> smoothing{smoothing_length_.data(), nullptr, nullptr};
@@ -289,26 +340,29 @@ template <int D> class SphRhs final : public OdeSystem {
         when(Term::barrier_force, BarrierOnFluid<D>{inv_barrier_step}),
         when(Term::gravity, Gravity<D>{s.gravity})));
     if (M > F) {
-      // Fluid and solid see each other in the continuity and momentum sums (METHOD §4); the
-      // solid's strain rate and artificial stress come from the solid alone (a fluid slipping
-      // past must not shear it). Walls do not act on the solid.
-      const unsigned solid = kind_bit(Kind::solid), solid_or_fluid = solid | kind_bit(Kind::fluid);
+      // The solid in two sweeps: its own stress waves from its solid neighbours (the fast part
+      // of a multi-rate step), then the coupling to the fluid (slow). Fluid and solid see each
+      // other in the continuity and momentum sums (METHOD §4); the solid's strain rate and
+      // artificial stress come from the solid alone (a fluid slipping past must not shear it).
+      // Walls do not act on the solid.
       const Real l0 = s.solid_options.particle_spacing > 0.0 ? s.solid_options.particle_spacing : s.spacing;
       const Real W_l0 = Kernel(s.smoothing_length_of(F)).value(l0);
-      passes_.push_back(make_pass<D>(
+      const ArtificialViscosity<D> viscosity{s.options.alpha, s.fluid.sound_speed, solid_c};
+      solid_internal_pass_ = make_pass<D>(
           F, M, kernel, StoreSolidRates<D>{&target_},
-          std::tuple<SolidStressForce<D>, AmongKinds<VelocityGradient<D>>, JaumannStressRate<D>>{
-              {}, {{}, solid}, {s.solid.shear_modulus}},
-          when(Term::continuity, AmongKinds<Continuity<D>>{{}, solid_or_fluid}),
-          when(Term::artificial_stress,
-               AmongKinds<ArtificialStress<D>>{{1.0 / W_l0, s.solid_options.artificial_stress_n}, solid}),
-          when(Term::artificial_viscosity,
-               AmongKinds<ArtificialViscosity<D>>{{s.options.alpha, s.fluid.sound_speed, solid_c}, solid_or_fluid}),
-          when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}),
-          when(Term::laminar_viscosity,  // the reaction to the fluid's viscous drag
-               AmongKinds<LaminarViscosity<D>>{{s.fluid.dynamic_viscosity}, kind_bit(Kind::fluid)}),
-          when(Term::barrier_force, BarrierReaction<D>{inv_barrier_step}),
-          when(Term::gravity, Gravity<D>{s.gravity})));
+          std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
+          when(Term::continuity, Continuity<D>{}),
+          when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
+          when(Term::artificial_viscosity, viscosity), when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}));
+      solid_internal_pass_->neighbor_kinds = kind_bit(Kind::solid);
+      if (s.has_fluid() || s.has(Term::gravity)) {
+        solid_coupling_pass_ = make_pass<D>(
+            F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
+            when(Term::continuity, Continuity<D>{}), when(Term::artificial_viscosity, viscosity),
+            when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),  // the reaction to the fluid's drag
+            when(Term::barrier_force, BarrierReaction<D>{inv_barrier_step}), when(Term::gravity, Gravity<D>{s.gravity}));
+        solid_coupling_pass_->neighbor_kinds = kind_bit(Kind::fluid);
+      }
       if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)
         normal_pass_ = make_pass<D>(F, M, kernel, StoreColourNormal<D>{&on_interface_, normal_.data()},
                                     std::tuple<ColourGradient<D>>{});
@@ -411,6 +465,7 @@ template <int D> class SphRhs final : public OdeSystem {
   ParticleFields<D> fields_;
   RateTarget<D> target_;
   std::vector<std::unique_ptr<PairPass<D>>> passes_;
+  std::unique_ptr<PairPass<D>> solid_internal_pass_, solid_coupling_pass_;  // see rhs_fast()
   std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_;
   Real a_max_ = 0.0;
   long evaluations_ = 0;

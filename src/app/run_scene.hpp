@@ -62,8 +62,11 @@ template <int D> int run_scene(const RunSetup& setup) {
   IntegratorSettings settings;
   settings.spec = p.get_text("integrator");
   settings.fixed_step = p.get_real_or_auto("dt").value_or(0.0);
+  settings.substeps = int(p.get_integer("substeps"));
   settings.rtol = p.get_real("rtol");
   settings.atol = p.get_real("atol");
+  if (settings.substeps != 1 && !(settings.spec == "pc" && scene.has_fluid() && scene.has_solid()))
+    throw InputError("substeps (multi-rate) needs the pc integrator and a scene with fluid and solid");
   if (scene.has(Term::density_summation) && settings.spec != "pc")
     throw InputError("density = summation works with the pc integrator only");
   auto integrator = make_integrator(settings);
@@ -85,7 +88,7 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["dimension"] = D;
   record["threads"] = omp_get_max_threads();
   record["integrator"] = {{"name", integrator->name()}, {"order", integrator->order()},
-                          {"fixed_step_s", settings.fixed_step}, {"rtol", settings.rtol}, {"atol", settings.atol},
+                          {"fixed_step_s", settings.fixed_step}, {"substeps", settings.substeps}, {"rtol", settings.rtol}, {"atol", settings.atol},
                           {"notes", integrator->notes()}};
   nlohmann::json bodies = nlohmann::json::array();
   std::map<int, long> per_body;

@@ -165,6 +165,7 @@ nlohmann::json stats_json(const IntegratorStats& s) {
           {"stability_limited_steps", s.stability_limited},
           {"accuracy_limited_steps", s.accuracy_limited},
           {"rhs_evaluations", s.rhs_evaluations},
+          {"fast_evaluations", s.fast_evaluations},
           {"last_step_s", s.last_step}};
 }
 

@@ -2,6 +2,7 @@
 // The contract between physics and integrators: y' = f(t, y) over a flat state vector.
 // rhs/ implements it, integrators/ drive it; neither knows the other.
 #include <cstddef>
+#include <stdexcept>
 
 #include "src/core/types.hpp"
 
@@ -19,6 +20,15 @@ class OdeSystem {
   virtual Real max_stable_step(Real t, const Real* y) = 0;
   /// Natural size of each component (for per-field absolute tolerances); scale[i] > 0.
   virtual void component_scales(Real* scale) const = 0;
+
+  /// A split f = f_slow + f_fast for multi-rate integrators: the fast part carries the stiff
+  /// waves of one subsystem and is cheap to evaluate, the slow part everything else. Systems
+  /// without one leave has_fast_part() false.
+  virtual bool has_fast_part() const { return false; }
+  virtual void rhs_slow(Real /*t*/, const Real* /*y*/, Real* /*ydot*/) { throw std::logic_error("no multi-rate split"); }
+  virtual void rhs_fast(Real /*t*/, const Real* /*y*/, Real* /*ydot*/) { throw std::logic_error("no multi-rate split"); }
+  /// The largest step the slow part's stability limits allow (the fast part sub-stepped).
+  virtual Real max_slow_step(Real t, const Real* y) { return max_stable_step(t, y); }
 
   /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate, where the system may apply
   /// a semi-implicit update to some fields (METHOD Eq. 28) ...

@@ -191,3 +191,38 @@ TEST_CASE("particles that clump stop the run with a divergence error", "[rhs]") 
   }
   CHECK_THAT(message, Catch::Contains("particles clumped"));
 }
+
+TEST_CASE("multi-rate split: slow + fast parts add up to the whole right-hand side", "[fsi]") {
+  const Scene<2> s = fluid_beside_solid(13, true, false);
+  SphRhs<2> rhs(s);
+  REQUIRE(rhs.has_fast_part());
+  const std::size_t n = rhs.size();
+  std::vector<Real> y(n), whole(n), slow(n), fast(n);
+  rhs.initial_state(y.data());
+  for (Index i = s.solid_begin; i < s.n_moving; ++i)  // a stressed solid, so every term acts
+    for (int c = 0; c < sym_components<2>; ++c) rhs.layout().stress(y.data(), i)[c] = 1e4 * (c + 1);
+  rhs.rhs(0.0, y.data(), whole.data());
+  rhs.rhs_fast(0.0, y.data(), fast.data());
+  rhs.rhs_slow(0.0, y.data(), slow.data());
+  const auto& L = rhs.layout();
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    worst = std::max(worst, std::abs(slow[k] + fast[k] - whole[k]));
+    scale = std::max(scale, std::abs(whole[k]));
+  }
+  CHECK(worst <= 1e-12 * scale);
+  // The fast part moves the solid only; the slow part leaves the stress alone.
+  for (Index i = 0; i < s.solid_begin; ++i) {
+    CHECK(L.velocity(fast.data(), i).isZero());
+    CHECK(L.density(fast.data(), i) == 0.0);
+  }
+  for (std::size_t k = L.stress_offset(); k < n; ++k) CHECK(slow[k] == 0.0);
+  // Both parts act on the solid: its own stress waves, and the fluid's push.
+  double fast_solid = 0.0, slow_solid = 0.0;
+  for (Index i = s.solid_begin; i < s.n_moving; ++i) {
+    fast_solid += L.velocity(fast.data(), i).norm();
+    slow_solid += L.velocity(slow.data(), i).norm();
+  }
+  CHECK(fast_solid > 0.0);
+  CHECK(slow_solid > 0.0);
+}

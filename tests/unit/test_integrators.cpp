@@ -40,7 +40,59 @@ double observed_order(const std::string& spec, double dt) {
   return std::log2(e1 / e2);
 }
 
+/// Two oscillators, a fast stiff one (w_fast) and a slow one (w_slow), coupled by a weak spring
+/// k: the fast part is the stiff oscillator's own spring, the slow part the rest. Exact solution
+/// from a reference run at a tiny single-rate step.
+struct SplitOscillators final : OdeSystem {
+  double w_fast = 50.0, w_slow = 1.0, k = 0.5;
+  std::size_t size() const override { return 4; }  // (x_fast, v_fast, x_slow, v_slow)
+  void rhs(Real t, const Real* y, Real* ydot) override {
+    Real f[4], s[4];
+    rhs_fast(t, y, f);
+    rhs_slow(t, y, s);
+    for (int c = 0; c < 4; ++c) ydot[c] = f[c] + s[c];
+  }
+  bool has_fast_part() const override { return true; }
+  void rhs_fast(Real, const Real* y, Real* ydot) override {
+    ydot[0] = y[1], ydot[1] = -w_fast * w_fast * y[0], ydot[2] = 0.0, ydot[3] = 0.0;
+  }
+  void rhs_slow(Real, const Real* y, Real* ydot) override {
+    ydot[0] = 0.0, ydot[1] = -k * (y[0] - y[2]), ydot[2] = y[3], ydot[3] = -w_slow * w_slow * y[2] - k * (y[2] - y[0]);
+  }
+  Real max_stable_step(Real, const Real*) override { return 0.5 / w_fast; }
+  Real max_slow_step(Real, const Real*) override { return 0.5 / w_slow; }
+  void component_scales(Real* s) const override { s[0] = s[2] = 1.0, s[1] = w_fast, s[3] = w_slow; }
+};
+
+std::vector<Real> split_run(double dt, int substeps, double t_end = 1.0) {
+  SplitOscillators ode;
+  auto integrator = make_integrator({"pc", dt, substeps});
+  std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
+  integrator->initialize(ode, 0.0, y.data());
+  integrator->advance_to(t_end);
+  return y;
+}
+
+double distance(const std::vector<Real>& a, const std::vector<Real>& b) {
+  double d = 0.0;
+  for (std::size_t c = 0; c < a.size(); ++c) d = std::max(d, std::abs(a[c] - b[c]));
+  return d;
+}
+
 }  // namespace
+
+TEST_CASE("multi-rate pc: stable beyond the fast limit, second order in the slow step", "[integrator]") {
+  const auto exact = split_run(1e-5, 1);
+  // dt = 0.1 is 5 times the fast part's stability limit (2 / w_fast): single-rate blows up ...
+  CHECK(!(distance(split_run(0.1, 1), exact) < 1.0));
+  // ... sub-cycled it is stable, and its error falls as dt^2 (sub-steps of 1e-3 keep the fast
+  // part's own error out of the way).
+  const double e1 = distance(split_run(0.1, 100), exact), e2 = distance(split_run(0.05, 50), exact);
+  CHECK(e1 < 1e-2);
+  CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.3));
+  // substeps = 0: as many as the fast limit needs (ceil(0.1 / 0.01) = 10), the same answer.
+  CHECK(distance(split_run(0.1, 0), split_run(0.1, 10)) == 0.0);
+}
 
 TEST_CASE("predictor-corrector is second order", "[integrator]") {
   CHECK(observed_order("pc", 0.01) == Approx(2.0).margin(0.1));

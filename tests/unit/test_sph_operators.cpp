@@ -40,7 +40,7 @@ template <int D> double linear_gradient_error(double h_factor) {
   f.kind = P.kind.data();
   Vec<D> a;
   for (int d = 0; d < D; ++d) a[d] = 1.0 + 0.5 * d;
-  gather_pairs<D>(0, n, list, UniformSmoothing<CubicSpline<D>>{kernel}, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});
+  gather_pairs<D>(0, n, all_kinds, list, UniformSmoothing<CubicSpline<D>>{kernel}, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});
   // Interior particles: full support inside the block.
   int checked = 0;
   double worst = 0.0;
