@@ -46,13 +46,19 @@ INTEGRATORS = [
     ("dp5", "erk:ARKODE_DORMAND_PRINCE_7_4_5", 5, 6),
     ("verner6", "erk:ARKODE_VERNER_8_5_6", 6, 8),
 ]
+# Multi-rate pc (the solid sub-cycled, as many sub-steps as its limit needs), for fluid-solid cases:
+# its fixed steps are the fluid's, so its ladder reaches further.
+MULTIRATE = ("pc-multirate", ["integrator=pc", "substeps=0"], [1.2, 0.8, 0.4, 0.2])
 CFL_LADDER = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]
 RTOLS = ["1e-2", "1e-4", "1e-6"]
 
 PLATE = {"ci": ["dx=0.004", "t_end=0.05"], "docs": ["dx=0.004", "t_end=0.2"], "paper": ["t_end=0.6"]}
-GATE = {"ci": ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.004"],
-        "docs": ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.04"],
-        "paper": ["t_end=0.4"]}
+# The gate single-rate at the paper's dt unless a member says otherwise (the dry run pins the
+# barrier's dt_b from it); its default is the multi-rate pc.
+SINGLE_RATE = ["dt=3e-6", "substeps=1"]
+GATE = {"ci": SINGLE_RATE + ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.004"],
+        "docs": SINGLE_RATE + ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.04"],
+        "paper": SINGLE_RATE + ["t_end=0.4"]}
 # The gate's moduli of METHOD §6.4 Table 2 (also the sweep preset gate-stiffness).
 GATE_H = ["shear_modulus=7.259e6", "bulk_modulus=33.875e6"]
 GATE_D = ["shear_modulus=1.281e6", "bulk_modulus=5.978e6"]
@@ -71,8 +77,8 @@ TARGETS = {
                               "the plate at five times the amplitude (v0L = 0.05)"),
     "gate-stiffest": ("elastic-gate", GATE_H, GATE, ALPHAS, "Table 2's stiffest gate (case H, +70 %)"),
     "gate-softest": ("elastic-gate", GATE_D, GATE, ALPHAS, "Table 2's softest gate (case D, -70 %)"),
-    "gate-fine": ("elastic-gate", [], {"ci": ["dx=0.002", "dx_solid=0.001", "dx_fluid_far=0.002", "t_end=0.002"],
-                                       "docs": ["dx=0.0005", "t_end=0.01"], "paper": ["dx=0.0005"]},
+    "gate-fine": ("elastic-gate", SINGLE_RATE, {"ci": ["dx=0.002", "dx_solid=0.001", "dx_fluid_far=0.002", "t_end=0.002"],
+                                                "docs": ["dx=0.0005", "t_end=0.01"], "paper": ["dx=0.0005"]},
                   ALPHAS, "the gate at half the paper's spacing (solid and fluid 0.5 mm)"),
 }
 
@@ -359,14 +365,22 @@ def work_precision(a):
     record = dry_run(a, case, sets)
     unit = record["unit_cfl_step_s"]
     common = sets + probe_settings(sets) + physics_pins(record)
-    members = {"reference": ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10", "cfl=0.05"]}
-    fixed = [0.4, 0.2, 0.1, 0.05]
+    members = {"reference": ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10",
+                             f"cfl={a.reference_cfl:g}"]}
+    fixed = [float(c) for c in a.fixed_cfls.split(",")]
+    chosen = lambda lab: not a.integrators or lab in a.integrators.split(",")
     for lab, spec, *_ in INTEGRATORS:
+        if not chosen(lab):
+            continue
         for c in fixed:
             members[f"{lab}_cfl{c:g}"] = [f"integrator={spec}", f"dt={c * unit:.9g}"]
-        if spec != "pc":
-            for rt in ["1e-3", "1e-5", "1e-7"]:
+        if spec != "pc" and not a.no_adaptive:
+            for rt in (a.rtols.split(",") if a.rtols else ["1e-3", "1e-5", "1e-7"]):
                 members[f"{lab}_rtol{rt}"] = [f"integrator={spec}", "dt=auto", f"rtol={rt}", f"atol={rt}"]
+    if case == "elastic-gate" and chosen(MULTIRATE[0]):
+        lab, spec_sets, ladder = MULTIRATE
+        for c in ladder:
+            members[f"{lab}_cfl{c:g}"] = spec_sets + [f"dt={c * unit:.9g}"]
     if a.quick:  # the test suite: two steps of pc and Heun-Euler, one of BS3, one tolerance of DP5
         members = {k: v for k, v in members.items() if k in ("reference", "pc_cfl0.2", "pc_cfl0.1", "heun-euler_cfl0.2",
                                                               "heun-euler_cfl0.1", "bs3_cfl0.2", "dp5_rtol1e-5")}
@@ -393,7 +407,7 @@ def work_precision(a):
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 5))
-    for lab, *_ in INTEGRATORS:
+    for lab in [i[0] for i in INTEGRATORS] + [MULTIRATE[0]]:
         for kind, marker in (("cfl", "o-"), ("rtol", "s--")):
             pts = sorted((r["wall_s"], r["error_vs_reference"]) for r in rows
                          if r["integrator"] == lab and r["setting"].startswith(kind) and r.get("error_vs_reference"))
@@ -412,7 +426,7 @@ def work_precision(a):
 
     ok = sorted((r for r in rows if r["at_floor"]), key=lambda r: r["wall_s"])
     lines = [f"# Work-precision: {a.target} ({about}), size {a.size}", "",
-             f"Settings: {' '.join(common)}. Reference: Verner 6(5), rtol = atol = 1e-10, cfl = 0.05. "
+             f"Settings: {' '.join(common)}. Reference: Verner 6(5), rtol = atol = 1e-10, cfl = {a.reference_cfl:g}. "
              f"Error vs reference: {ERROR_UNITS[case]}. Fixed steps: dt = CFL x {unit:.4g} s.",
              f"Spatial error (the reference against the data): {floor if floor is not None else 'no data at this length'}.",
              "", "| member | verdict | wall [s] | steps | RHS evals | stability-limited | error vs reference | error vs data |",
@@ -514,10 +528,14 @@ def main():
     ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
     ap.add_argument("--threads", type=int, default=1, help="threads of each reference run")
     ap.add_argument("--alphas", default="", help="stability, alpha: a comma-separated subset of the alpha ladder")
-    ap.add_argument("--integrators", default="", help="a comma-separated subset of " + ",".join(i[0] for i in INTEGRATORS))
+    ap.add_argument("--integrators", default="", help="a comma-separated subset of " + ",".join(i[0] for i in INTEGRATORS)
+                    + " (work-precision of the elastic gate also " + MULTIRATE[0] + ")")
     ap.add_argument("--max-cfl", type=float, default=4.0, help="stability: the highest rung of the CFL ladder")
-    ap.add_argument("--rtols", default="", help="stability: the adaptive runs' rtol ladder (default " + ",".join(RTOLS) + ")")
-    ap.add_argument("--no-adaptive", action="store_true", help="stability: fixed steps only")
+    ap.add_argument("--rtols", default="", help="the adaptive runs' rtol ladder (default " + ",".join(RTOLS)
+                    + "; work-precision 1e-3,1e-5,1e-7)")
+    ap.add_argument("--no-adaptive", action="store_true", help="stability, work-precision: fixed steps only")
+    ap.add_argument("--fixed-cfls", default="0.4,0.2,0.1,0.05", help="work-precision: the fixed steps, as CFL numbers")
+    ap.add_argument("--reference-cfl", type=float, default=0.05, help="work-precision: the reference run's CFL number")
     ap.add_argument("--quick", action="store_true", help="work-precision: six members only (the test suite)")
     ap.add_argument("--sphfsi", default=os.environ.get("SPHFSI", os.path.join(ROOT, "build", "sphfsi")))
     a = ap.parse_args()

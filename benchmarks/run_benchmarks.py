@@ -1,13 +1,23 @@
 #!/usr/bin/env python3
-"""Speed of the SPH core: the 2D dam break at about 10k, 40k and 160k fluid particles and one 3D
-size, with the predictor-corrector on 1 and 2 threads.
+"""Speed benchmarks of sphfsi: the cases users time, on 1 and 2 threads.
 
-Prints and writes (benchmarks/results.csv, or --out) per run: particles, steps, wall time,
-particle-steps per second (fluid particles x steps / wall time), nanoseconds per
-particle-neighbour interaction (time in the right-hand side / (evaluations x listed pairs)), and
-peak memory per particle. Each run takes 200 fixed steps of dt = 0.2 h / c0.
+  dam-break-2d-{10k,40k,160k,640k}  2D dam break, pc, 200 fixed steps of dt = 0.2 h / c0
+  dam-break-3d-200k                 3D dam break, pc, 100 fixed steps
+  plate                             oscillating plate, dx = 2 mm, pc at dt = 1e-5, 1.0 s
+  gate-sphinxsys                    elastic gate at SPHinXsys' set-up (fluid 2.5 mm, solid
+                                    1.25 mm, c0 = 23.4 m/s), full 0.4 s
+  gate-paper                        elastic gate at the paper's set-up, full 0.4 s
 
-usage: run_benchmarks.py [--sphfsi build/sphfsi] [--out FILE] [--quick]
+Each benchmark runs with pc and, for the plate and the gates, with the cheapest ERK setting of
+the integrator study (docs/integrators.md); the gates also with the multi-rate pc. Printed and
+written (benchmarks/results.csv, or --out) per run: particles, steps, wall time, particle-steps
+per second (moving particles x steps / wall time), ns per particle-neighbour interaction (time in
+the right-hand side / (RHS evaluations x listed pairs); multi-rate runs count their slow
+evaluations only, so theirs is not comparable), peak memory per particle. With the dam-break
+sizes, a PNG of the time per step against the particle count (--plot).
+
+usage: run_benchmarks.py [--sphfsi build/sphfsi] [--out FILE] [--only NAME ...] [--threads 1 2]
+                         [--plot FILE.png]
 """
 import argparse
 import csv
@@ -18,65 +28,120 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-C0 = (2e6 / 1000.0) ** 0.5
-STEPS = 200
-
-# (label, dim, dx, extra settings); column a = 0.1 m, height 0.2 m.
-SIZES = [
-    ("2d-10k", 2, 0.1 / 71, []),
-    ("2d-40k", 2, 0.1 / 141, []),
-    ("2d-160k", 2, 0.1 / 283, []),
-    ("3d-30k", 3, 0.004, ["tank_width=0.1", "tank_length=0.3"]),
-]
+C0 = (2e6 / 1000.0) ** 0.5  # the dam break's sound speed
 
 
-def run_one(sphfsi, label, dim, dx, extra, threads, workdir):
+def dam_break(dim, dx, steps, extra=()):
     dt = 0.2 * 1.3 * dx / C0
-    out = os.path.join(workdir, f"{label}-{threads}")
-    sets = [f"dim={dim}", f"dx={dx}", f"dt={dt}", f"t_end={STEPS * dt}", f"frame_interval={STEPS * dt}",
-            f"probe_interval={STEPS * dt}", *extra]
-    args = [sphfsi, "run", "dam-break", "--out", out, "--overwrite", "--no-plot", "--quiet", "--threads", str(threads)]
+    return ("dam-break", [f"dim={dim}", f"dx={dx}", f"dt={dt}", f"t_end={steps * dt}",
+                          f"frame_interval={steps * dt}", f"probe_interval={steps * dt}", *extra])
+
+
+GATE_SPHINXSYS = ["dx_fluid=0.0025", "dx_fluid_far=0.0025", "dx_solid=0.00125", f"beta={1000 * 23.4 ** 2}"]
+FULL_GATE = ["t_end=0.4", "frame_interval=0.4", "probe_interval=0.001"]
+BS3 = "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3"
+
+# name -> list of (variant label, case, settings)
+BENCHMARKS = {
+    "dam-break-2d-10k": [("pc", *dam_break(2, 0.1 / 71, 200))],
+    "dam-break-2d-40k": [("pc", *dam_break(2, 0.1 / 141, 200))],
+    "dam-break-2d-160k": [("pc", *dam_break(2, 0.1 / 283, 200))],
+    "dam-break-2d-640k": [("pc", *dam_break(2, 0.1 / 566, 200))],
+    "dam-break-3d-200k": [("pc", *dam_break(3, 0.1 / 36, 100, ["tank_width=0.1", "tank_length=0.3"]))],
+    "plate": [
+        ("pc", "oscillating-plate", ["dx=0.002", "dt=1e-5", "t_end=1.0", "frame_interval=1.0"]),
+        # The study's cheapest ERK setting at the spatial floor: BS3 at its stable CFL 1.
+        ("bs3", "oscillating-plate", ["dx=0.002", "integrator=" + BS3, "cfl=1.0", "t_end=1.0", "frame_interval=1.0"]),
+    ],
+    "gate-sphinxsys": [
+        ("pc", "elastic-gate", GATE_SPHINXSYS + FULL_GATE),
+        ("pc-multirate", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=0", "dt=auto"]),
+        ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["integrator=" + BS3, "dt=auto", "cfl=0.7"]),
+    ],
+    "gate-paper": [
+        ("pc", "elastic-gate", FULL_GATE + ["substeps=1", "dt=3e-6"]),
+        ("pc-multirate", "elastic-gate", FULL_GATE + ["substeps=2", "dt=6e-6"]),
+    ],
+}
+
+
+def run_one(sphfsi, name, variant, case, sets, threads, workdir):
+    out = os.path.join(workdir, f"{name}-{variant}-{threads}")
+    args = [sphfsi, "run", case, "--out", out, "--overwrite", "--no-plot", "--quiet", "--threads", str(threads)]
     for s in sets:
         args += ["--set", s]
     proc = subprocess.Popen(args)
     _, status, usage = os.wait4(proc.pid, 0)
     if status != 0:
-        sys.exit(f"benchmark {label} failed (status {status})")
+        sys.exit(f"benchmark {name} ({variant}, {threads} threads) failed (status {status})")
     with open(os.path.join(out, "run.json")) as f:
         r = json.load(f)
     st = r["integrator"]["statistics"]
     pairs = r["neighbor_list"]["pairs"]
+    moving = r["particles"]["moving"]
     return {
-        "case": label, "threads": threads, "fluid_particles": r["particles"]["moving"],
+        "benchmark": name, "integrator": variant, "threads": threads, "moving_particles": moving,
         "all_particles": r["particles"]["total"], "steps": r["steps"], "wall_s": round(r["wall_time_s"], 3),
-        "particle_steps_per_s": round(r["particle_steps_per_second"]),
+        "particle_steps_per_s": round(moving * r["steps"] / r["wall_time_s"]),
         "ns_per_interaction": round(1e9 * st["rhs_seconds"] / (st["rhs_evaluations"] * pairs), 3),
+        "seconds_per_step": r["wall_time_s"] / r["steps"],
         "peak_memory_bytes_per_particle": round(usage.ru_maxrss * 1024 / r["particles"]["total"]),
+        "results": json.dumps({k: round(v, 6) for k, v in r.get("results", {}).items() if isinstance(v, float)}),
     }
+
+
+def plot_scaling(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for threads in sorted({r["threads"] for r in rows}):
+        pts = sorted((r["moving_particles"], r["seconds_per_step"]) for r in rows
+                     if r["benchmark"].startswith("dam-break-2d") and r["threads"] == threads)
+        if pts:
+            ax.loglog(*zip(*pts), "o-", label=f"{threads} thread{'s' if threads > 1 else ''}")
+    if ax.lines:
+        n0, t0 = ax.lines[0].get_xdata()[0], ax.lines[0].get_ydata()[0]
+        ax.loglog([n0, 64 * n0], [t0, 64 * t0], "k:", label="linear")
+    ax.set_xlabel("fluid particles")
+    ax.set_ylabel("wall time per pc step [s]")
+    ax.set_title("2D dam break: cost per step")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--sphfsi", default=os.path.join(ROOT, "build", "sphfsi"))
     ap.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "results.csv"))
-    ap.add_argument("--quick", action="store_true", help="only the 10k case")
+    ap.add_argument("--only", nargs="+", choices=list(BENCHMARKS), help="these benchmarks only")
+    ap.add_argument("--variants", nargs="+", help="these integrator variants only (pc, bs3, pc-multirate)")
+    ap.add_argument("--threads", nargs="+", type=int, default=[1, 2])
+    ap.add_argument("--plot", help="PNG of the time per step against the particle count")
     a = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory(prefix="sphfsi-bench-") as tmp:
-        for label, dim, dx, extra in SIZES[:1] if a.quick else SIZES:
-            for threads in (1, 2):
-                row = run_one(a.sphfsi, label, dim, dx, extra, threads, tmp)
-                rows.append(row)
-                print(", ".join(f"{k}={v}" for k, v in row.items()), flush=True)
+        for name in a.only or BENCHMARKS:
+            for variant, case, sets in BENCHMARKS[name]:
+                if a.variants and variant not in a.variants:
+                    continue
+                for threads in a.threads:
+                    row = run_one(a.sphfsi, name, variant, case, sets, threads, tmp)
+                    rows.append(row)
+                    print(", ".join(f"{k}={v}" for k, v in row.items() if k != "seconds_per_step"), flush=True)
+    if not rows:
+        sys.exit("no benchmark selected")
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    for label in {r["case"] for r in rows}:
-        one = [r for r in rows if r["case"] == label and r["threads"] == 1]
-        two = [r for r in rows if r["case"] == label and r["threads"] == 2]
-        if one and two:
-            print(f"{label}: speed-up on 2 threads {one[0]['wall_s'] / two[0]['wall_s']:.2f}")
+    for key in sorted({(r["benchmark"], r["integrator"]) for r in rows}):
+        by_threads = {r["threads"]: r["wall_s"] for r in rows if (r["benchmark"], r["integrator"]) == key}
+        if 1 in by_threads and 2 in by_threads:
+            print(f"{key[0]} {key[1]}: speed-up on 2 threads {by_threads[1] / by_threads[2]:.2f}")
+    if a.plot:
+        plot_scaling(rows, a.plot)
 
 
 if __name__ == "__main__":

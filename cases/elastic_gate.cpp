@@ -35,7 +35,11 @@ void declare(Parameters& p) {
          {"ordered", "colour"});
   p.real("level_probe_x", 0.05, "m", "where the water level is probed", C::positive);
   p.set_default("dx", "0.001");
-  p.set_default("dt", "3e-6");
+  // The paper's single-rate dt = 3e-6 (substeps=1 dt=3e-6) is the reference; by default the
+  // fluid steps 5e-6 and the gate sub-cycles twice in each (docs/performance.md: the same tip
+  // RMSE against the experiment within 0.13 mm, 1.7x fewer fluid evaluations).
+  p.set_default("dt", "5e-6");
+  p.set_default("substeps", "2");
   p.set_default("t_end", "0.4");
   p.set_default("frame_interval", "0.01");
   p.set_default("probe_interval", "0.001");

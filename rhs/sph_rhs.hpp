@@ -157,32 +157,7 @@ template <int D> class SphRhs final : public OdeSystem {
 
   /// Fills positions, velocities and pressures of all particles from y (probes and frames read
   /// them through the accessors below).
-  void unpack(const Real* y) {
-    const Index M = layout_.n_moving;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < M; ++i) {
-      position_[i] = layout_.position(y, i);
-      velocity_[i] = layout_.velocity(y, i);
-    }
-    fields_.rho = y + layout_.density_offset();
-    compute_pressure(fields_.rho);
-    const Real* rho = fields_.rho;
-    const Real* m = scene_.particles.mass.data();
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < layout_.n_total; ++i) {
-      volume_[i] = m[i] / rho[i];
-      p_over_rho2_[i] = pressure_[i] / (rho[i] * rho[i]);
-    }
-    const bool artificial_stress = scene_.has(Term::artificial_stress);
-    const Real e = scene_.solid_options.artificial_stress_e;
-#pragma omp parallel for schedule(static)
-    for (Index i = layout_.solid_begin; i < layout_.n_moving; ++i) {
-      deviatoric_[i] = unpack_symmetric<D>(layout_.stress(y, i));
-      const Mat<D> sigma = deviatoric_[i] - pressure_[i] * Mat<D>::Identity();
-      stress_over_rho2_[i] = sigma / (rho[i] * rho[i]);
-      if (artificial_stress) artificial_stress_[i] = artificial_stress_tensor<D>(sigma, rho[i], e);
-    }
-  }
+  void unpack(const Real* y) { unpack(y, 0, layout_.n_total); }
   const std::vector<Mat<D>>& deviatoric_stresses() const { return deviatoric_; }
   const std::vector<Vec<D>>& positions() const { return position_; }
   const std::vector<Vec<D>>& velocities() const { return velocity_; }
@@ -202,7 +177,7 @@ template <int D> class SphRhs final : public OdeSystem {
   /// fluid, gravity). rhs = rhs_slow + rhs_fast up to rounding.
   bool has_fast_part() const override { return bool(solid_internal_pass_) && scene_.has_fluid(); }
   void rhs_fast(Real, const Real* y, Real* ydot) override {
-    const auto start = begin_evaluation(y, ydot);
+    const auto start = begin_evaluation(y, ydot, true);
     const Index F = layout_.solid_begin, M = layout_.n_moving, N = layout_.n_total;
     std::fill(target_.drdt, target_.drdt + D * F, 0.0);
     std::fill(target_.dvdt, target_.dvdt + D * F, 0.0);
@@ -280,16 +255,22 @@ template <int D> class SphRhs final : public OdeSystem {
   std::size_t neighbor_pairs() const { return neighbors_.total_pairs(); }
 
  private:
-  /// What every evaluation does first: the fields of y, the neighbour list, the normals.
-  std::chrono::steady_clock::time_point begin_evaluation(const Real* y, Real* ydot) {
+  /// What every evaluation does first: the fields of y, the neighbour list, the normals. The
+  /// fast part reads the solid's fields alone and needs no normals. (The list is checked against
+  /// the positions it was built at, so one rebuilt with stale fluid positions during the fast
+  /// part's sub-steps is still rebuilt as soon as the fluid has moved too far from them.)
+  std::chrono::steady_clock::time_point begin_evaluation(const Real* y, Real* ydot, bool fast_part = false) {
     const auto start = std::chrono::steady_clock::now();
-    unpack(y);
+    if (fast_part)
+      unpack(y, layout_.solid_begin, layout_.n_moving);
+    else
+      unpack(y);
     if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
     target_.drdt = ydot + layout_.position_offset();
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
     target_.dSdt = ydot + layout_.stress_offset();
-    update_normals();
+    if (!fast_part) update_normals();
     return start;
   }
   void end_evaluation(Real* ydot, std::chrono::steady_clock::time_point start) {
@@ -391,17 +372,48 @@ template <int D> class SphRhs final : public OdeSystem {
     }
   }
 
-  void compute_pressure(const Real* rho) {
+  /// unpack() of particles [begin, end) only (the fast part reads the solid alone).
+  void unpack(const Real* y, Index begin, Index end) {
+    const Index F = layout_.solid_begin, M = layout_.n_moving;
+#pragma omp parallel for schedule(static)
+    for (Index i = begin; i < std::min(end, M); ++i) {
+      position_[i] = layout_.position(y, i);
+      velocity_[i] = layout_.velocity(y, i);
+    }
+    fields_.rho = y + layout_.density_offset();
+    const Real* rho = fields_.rho;
+    compute_pressure(rho, begin, end);
+    const Real* m = scene_.particles.mass.data();
+#pragma omp parallel for schedule(static)
+    for (Index i = begin; i < end; ++i) {
+      volume_[i] = m[i] / rho[i];
+      p_over_rho2_[i] = pressure_[i] / (rho[i] * rho[i]);
+    }
+    const bool artificial_stress = scene_.has(Term::artificial_stress);
+    const Real e = scene_.solid_options.artificial_stress_e;
+#pragma omp parallel for schedule(static)
+    for (Index i = std::max(begin, F); i < std::min(end, M); ++i) {
+      deviatoric_[i] = unpack_symmetric<D>(layout_.stress(y, i));
+      const Mat<D> sigma = deviatoric_[i] - pressure_[i] * Mat<D>::Identity();
+      stress_over_rho2_[i] = sigma / (rho[i] * rho[i]);
+      if (artificial_stress) artificial_stress_[i] = artificial_stress_tensor<D>(sigma, rho[i], e);
+    }
+  }
+
+  /// Pressures of particles [begin, end); walls (all of them, as they copy fluid pressures) when
+  /// the range reaches them.
+  void compute_pressure(const Real* rho, Index begin, Index end) {
     const auto& P = scene_.particles;
     const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
     const bool free_surface = scene_.has(Term::free_surface);
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < F; ++i) {
+    for (Index i = begin; i < std::min(end, F); ++i) {
       const Real p = eos_.pressure(rho[i]);
       pressure_[i] = free_surface ? free_surface_.pressure(rho[i], p) : p;
     }
 #pragma omp parallel for schedule(static)
-    for (Index i = F; i < M; ++i) pressure_[i] = solid_eos_.pressure(rho[i]);
+    for (Index i = std::max(begin, F); i < std::min(end, M); ++i) pressure_[i] = solid_eos_.pressure(rho[i]);
+    if (end <= M) return;
 #pragma omp parallel for schedule(static)
     for (Index i = M; i < N; ++i)
       if (P.pressure_source[i] == i) pressure_[i] = DummyWalls::wall_pressure(eos_.pressure(rho[i]));

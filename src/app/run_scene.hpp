@@ -62,7 +62,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   IntegratorSettings settings;
   settings.spec = p.get_text("integrator");
   settings.fixed_step = p.get_real_or_auto("dt").value_or(0.0);
-  settings.substeps = int(p.get_integer("substeps"));
+  // Sub-cycling is the predictor-corrector's: an ERK run ignores a case's default, not a request.
+  settings.substeps = settings.spec == "pc" || p.changed("substeps") ? int(p.get_integer("substeps")) : 1;
   settings.rtol = p.get_real("rtol");
   settings.atol = p.get_real("atol");
   if (settings.substeps != 1 && !(settings.spec == "pc" && scene.has_fluid() && scene.has_solid()))

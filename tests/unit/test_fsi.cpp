@@ -225,4 +225,17 @@ TEST_CASE("multi-rate split: slow + fast parts add up to the whole right-hand si
   }
   CHECK(fast_solid > 0.0);
   CHECK(slow_solid > 0.0);
+  // The fast part reads the solid's fields alone: after a whole evaluation at y, its rates at a
+  // state whose solid has moved and strained are those a fresh right-hand side computes there.
+  std::vector<Real> moved = y, again(n), fresh_rates(n);
+  for (Index i = s.solid_begin; i < s.n_moving; ++i) {
+    L.position(moved.data(), i) += Vec<2>(0.01 * DX, -0.005 * DX);
+    L.velocity(moved.data(), i) *= 1.5;
+    L.density(moved.data(), i) *= 1.001;
+    L.stress(moved.data(), i)[0] *= 2.0;
+  }
+  rhs.rhs_fast(0.0, moved.data(), again.data());
+  SphRhs<2> fresh(s);
+  fresh.rhs_fast(0.0, moved.data(), fresh_rates.data());
+  CHECK(again == fresh_rates);
 }

@@ -87,7 +87,8 @@ TEST_CASE("a fluid block thrown at an elastic wall stays out of it", "[validatio
   }
 }
 
-// The CI-sized gate: fluid 2.5 mm, solid 1.25 mm (4 across), the paper's dt, to t = 0.085 s:
+// The CI-sized gate: fluid 2.5 mm, solid 1.25 mm (4 across), the default multi-rate pc (fluid
+// dt = 5e-6, the gate sub-cycled twice), to t = 0.085 s:
 // the experiment's first three samples (0, 0.044, 0.084 s). Tolerances: a quarter of the
 // experiment's displacement at 0.084 s in RMSE (34 mm in x, 9.6 mm in y), i.e. 8 mm and 2.5 mm;
 // measured 2.9 and 1.1 mm (docs/validation.md). A gate that does not move scores 21 and 5.6 mm.
