@@ -437,6 +437,15 @@ def work_precision(a):
                      f"{r['stability_limited_steps']} | {fmt(r.get('error_vs_reference'))} | {fmt(r.get('error_vs_data'))} |")
     lines += ["", "Cheapest setting within 1 % of the spatial floor: " +
               (f"{ok[0]['member']} ({ok[0]['wall_s']:.2f} s)" if ok else "none (or no data to set the floor)")]
+    lines += ["", "The fastest setting at each accuracy level (error vs reference at most the level):", "",
+              "| error ≤ | fastest member | wall [s] | its error |", "|---|---|---|---|"]
+    measured = [r for r in rows if r.get("error_vs_reference") is not None and r.get("wall_s")]
+    top = math.ceil(math.log10(max(r["error_vs_reference"] for r in measured))) if measured else 0
+    for level in (10.0 ** k for k in range(top, -13, -1)):  # from the loosest level any member needs
+        within = sorted((r for r in measured if r["error_vs_reference"] <= level), key=lambda r: r["wall_s"])
+        if within:
+            best = within[0]
+            lines.append(f"| {level:.0e} | {best['member']} | {best['wall_s']:.2f} | {best['error_vs_reference']:.2g} |")
     with open(os.path.join(a.out, "work_precision.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -8,8 +8,9 @@
                                     1.25 mm, c0 = 23.4 m/s), full 0.4 s
   gate-paper                        elastic gate at the paper's set-up, full 0.4 s
 
-Each benchmark runs with pc and, for the plate and the gates, with the cheapest ERK setting of
-the integrator study (docs/integrators.md); the gates also with the multi-rate pc. Printed and
+Each benchmark runs with pc; the plate also with BS3 at CFL 1 (the integrator study's cheapest
+ERK setting, docs/integrators.md); the gates with the single-rate pc at the paper's dt and the
+multi-rate pc (the default, and at the fluid's CFL step). Printed and
 written (benchmarks/results.csv, or --out) per run: particles, steps, wall time, particle-steps
 per second (moving particles x steps / wall time), ns per particle-neighbour interaction (time in
 the right-hand side / (RHS evaluations x listed pairs); multi-rate runs count their slow
@@ -40,6 +41,7 @@ def dam_break(dim, dx, steps, extra=()):
 GATE_SPHINXSYS = ["dx_fluid=0.0025", "dx_fluid_far=0.0025", "dx_solid=0.00125", f"beta={1000 * 23.4 ** 2}"]
 FULL_GATE = ["t_end=0.4", "frame_interval=0.4", "probe_interval=0.001"]
 BS3 = "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3"
+UNIT = ["probe_interval=0.01", "frame_interval=1.0", "t_end=1.0"]
 
 # name -> list of (variant label, case, settings)
 BENCHMARKS = {
@@ -49,18 +51,19 @@ BENCHMARKS = {
     "dam-break-2d-640k": [("pc", *dam_break(2, 0.1 / 566, 200))],
     "dam-break-3d-200k": [("pc", *dam_break(3, 0.1 / 36, 100, ["tank_width=0.1", "tank_length=0.3"]))],
     "plate": [
-        ("pc", "oscillating-plate", ["dx=0.002", "dt=1e-5", "t_end=1.0", "frame_interval=1.0"]),
-        # The study's cheapest ERK setting at the spatial floor: BS3 at its stable CFL 1.
-        ("bs3", "oscillating-plate", ["dx=0.002", "integrator=" + BS3, "cfl=1.0", "t_end=1.0", "frame_interval=1.0"]),
+        ("pc", "oscillating-plate", ["dx=0.002", "dt=1e-5", *UNIT]),
+        # BS3 at CFL 1, inside its stable range at alpha 0.1 (docs/integrators.md).
+        ("bs3", "oscillating-plate", ["dx=0.002", "integrator=" + BS3, "dt=auto", "cfl=1.0", *UNIT]),
     ],
     "gate-sphinxsys": [
-        ("pc", "elastic-gate", GATE_SPHINXSYS + FULL_GATE),
-        ("pc-multirate", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=0", "dt=auto"]),
-        ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["integrator=" + BS3, "dt=auto", "cfl=0.7"]),
+        ("pc", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=1", "dt=3e-6"]),
+        ("pc-multirate", "elastic-gate", GATE_SPHINXSYS + FULL_GATE),  # the default: dt 5e-6, 2 sub-steps
+        # The fluid's CFL step (c0 = 23.4 m/s) and as many gate sub-steps as its limit needs.
+        ("pc-multirate-cfl", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=0", "dt=auto"]),
     ],
     "gate-paper": [
         ("pc", "elastic-gate", FULL_GATE + ["substeps=1", "dt=3e-6"]),
-        ("pc-multirate", "elastic-gate", FULL_GATE + ["substeps=2", "dt=6e-6"]),
+        ("pc-multirate", "elastic-gate", FULL_GATE),
     ],
 }
 
@@ -72,10 +75,11 @@ def run_one(sphfsi, name, variant, case, sets, threads, workdir):
         args += ["--set", s]
     proc = subprocess.Popen(args)
     _, status, usage = os.wait4(proc.pid, 0)
-    if status != 0:
-        sys.exit(f"benchmark {name} ({variant}, {threads} threads) failed (status {status})")
     with open(os.path.join(out, "run.json")) as f:
         r = json.load(f)
+    if status != 0:  # recorded, and the other benchmarks go on
+        print(f"benchmark {name} ({variant}, {threads} threads): {r.get('status', 'failed')}", file=sys.stderr)
+        return None
     st = r["integrator"]["statistics"]
     pairs = r["neighbor_list"]["pairs"]
     moving = r["particles"]["moving"]
@@ -120,7 +124,7 @@ def main():
     ap.add_argument("--threads", nargs="+", type=int, default=[1, 2])
     ap.add_argument("--plot", help="PNG of the time per step against the particle count")
     a = ap.parse_args()
-    rows = []
+    rows, failed = [], []
     with tempfile.TemporaryDirectory(prefix="sphfsi-bench-") as tmp:
         for name in a.only or BENCHMARKS:
             for variant, case, sets in BENCHMARKS[name]:
@@ -128,20 +132,25 @@ def main():
                     continue
                 for threads in a.threads:
                     row = run_one(a.sphfsi, name, variant, case, sets, threads, tmp)
+                    if row is None:
+                        failed.append(f"{name} {variant} {threads}")
+                        continue
                     rows.append(row)
                     print(", ".join(f"{k}={v}" for k, v in row.items() if k != "seconds_per_step"), flush=True)
+                    with open(a.out, "w", newline="") as f:  # after every run: an interrupted set keeps its rows
+                        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+                        w.writeheader()
+                        w.writerows(rows)
     if not rows:
-        sys.exit("no benchmark selected")
-    with open(a.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+        sys.exit("no benchmark ran")
     for key in sorted({(r["benchmark"], r["integrator"]) for r in rows}):
         by_threads = {r["threads"]: r["wall_s"] for r in rows if (r["benchmark"], r["integrator"]) == key}
         if 1 in by_threads and 2 in by_threads:
             print(f"{key[0]} {key[1]}: speed-up on 2 threads {by_threads[1] / by_threads[2]:.2f}")
     if a.plot:
         plot_scaling(rows, a.plot)
+    if failed:
+        sys.exit("failed: " + ", ".join(failed))
 
 
 if __name__ == "__main__":

@@ -140,8 +140,11 @@ Scene<2> build(const Parameters& p) {
     // dt_b: the paper's dt (or the CFL step), raised to the smallest step at which the barrier
     // cannot reverse an approaching pair within one step; at the paper's dt itself the barrier
     // reverses the approach several-fold each step and the run diverges (docs/validation.md).
-    const Real c_max = std::max(s.fluid.sound_speed, s.solid.wave_speed());
-    const Real step = dt ? *dt : s.options.cfl * h_factor * dx_min / c_max;
+    // The CFL step is the fluid's when the pc sub-cycles the gate (the barrier acts at the
+    // fluid's step), else that of the fastest wave.
+    const bool multirate = p.get_text("integrator") == "pc" && p.get_integer("substeps") != 1;
+    const Real c_step = multirate ? s.fluid.sound_speed : std::max(s.fluid.sound_speed, s.solid.wave_speed());
+    const Real step = dt ? *dt : s.options.cfl * h_factor * dx_min / c_step;
     s.solid_options.barrier_step = dt_b ? *dt_b : step * std::max(1.0, barrier_gain(s));
   }
   s.solid_options.normals = p.get_text("interface_normals") == "colour" ? InterfaceNormals::colour : InterfaceNormals::ordered;
