@@ -26,6 +26,10 @@ void PredictorCorrector::evaluate_start() {
   }
   system_->rhs_fast(t_, y_, fast_.data());
   system_->rhs_slow(t_, y_, slow_.data());
+  sum_parts();
+}
+
+void PredictorCorrector::sum_parts() {
   const std::size_t n = rate_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) rate_[k] = slow_[k] + fast_[k];
@@ -39,17 +43,14 @@ void PredictorCorrector::multirate_step(double dt, int m) {
   // Corrector: m predictor-corrector sub-steps of z' = slow + f_fast(z) from y_n, in place. The
   // first sub-step reuses f_fast(y_n); increment() reads the fast part's last evaluation, which
   // is of the sub-step's own starting state.
-  const std::size_t n = rate_.size();
   const double h = dt / m;
   for (int k = 0; k < m; ++k) {
     const double t = t_ + k * h;
     if (k > 0) system_->rhs_fast(t, y_, fast_.data());
-#pragma omp parallel for schedule(static)
-    for (std::size_t c = 0; c < n; ++c) rate_[c] = slow_[c] + fast_[c];
+    sum_parts();
     system_->increment(y_, 0.5 * h, rate_.data(), half_.data());
     system_->rhs_fast(t + 0.5 * h, half_.data(), fast_.data());
-#pragma omp parallel for schedule(static)
-    for (std::size_t c = 0; c < n; ++c) rate_[c] = slow_[c] + fast_[c];
+    sum_parts();
     system_->increment(y_, h, rate_.data(), y_);
   }
   system_->finish_stage(t_ + dt, y_);

@@ -33,6 +33,7 @@ class PredictorCorrector final : public Integrator {
   void multirate_step(double dt, int substeps);
   /// The rate at (t_, y_) into rate_ (and its parts into slow_, fast_ when multi-rate).
   void evaluate_start();
+  void sum_parts();  // rate_ = slow_ + fast_
   bool multirate() const { return substeps_ != 1; }
 
   double fixed_step_;
