@@ -10,11 +10,23 @@ namespace sphfsi {
 /// R_i for a particle with total stress sigma and density rho: in principal axes
 /// R_kk = -e sigma_kk / rho^2 where sigma_kk > 0 (tension), else 0; rotated back.
 template <int D> Mat<D> artificial_stress_tensor(const Mat<D>& sigma, Real rho, Real e) {
-  Eigen::SelfAdjointEigenSolver<Mat<D>> eig;
-  eig.computeDirect(sigma);
-  Vec<D> r;
-  for (int k = 0; k < D; ++k) r[k] = eig.eigenvalues()[k] > 0.0 ? -e * eig.eigenvalues()[k] / (rho * rho) : 0.0;
-  return eig.eigenvectors() * r.asDiagonal() * eig.eigenvectors().transpose();
+  const Real c = -e / (rho * rho);
+  if constexpr (D == 2) {
+    // Closed form (the eigen solver was 8 % of the plate's time): eigenvalues m +- r; with one
+    // in tension, R = c l1 P1 with the projector P1 = (sigma - l2 I) / (l1 - l2).
+    const Real m = 0.5 * (sigma(0, 0) + sigma(1, 1));
+    const Real r = std::sqrt(sq(0.5 * (sigma(0, 0) - sigma(1, 1))) + sq(sigma(0, 1)));
+    const Real l1 = m + r, l2 = m - r;
+    if (!(l1 > 0.0)) return Mat<D>::Zero();
+    if (l2 > 0.0) return c * sigma;
+    return (c * l1 / (2.0 * r)) * (sigma - l2 * Mat<D>::Identity());
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat<D>> eig;
+    eig.computeDirect(sigma);
+    Vec<D> r;
+    for (int k = 0; k < D; ++k) r[k] = eig.eigenvalues()[k] > 0.0 ? c * eig.eigenvalues()[k] : 0.0;
+    return eig.eigenvectors() * r.asDiagonal() * eig.eigenvectors().transpose();
+  }
 }
 
 /// The artificial stress force:  dv_i/dt += sum_j m_j (R_i + R_j) f_ij^n . gradW_ij,

@@ -54,8 +54,10 @@ constexpr unsigned all_kinds = ~0u;
 
 /// Sums the terms over the neighbours of particles [begin, end) whose kind is in neighbor_kinds
 /// (bit k set for Kind k), then stores them.
+// flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
+// force, out of line per pair).
 template <int D, class Smoothing, class Store, class... Terms>
-void gather_pairs(Index begin, Index end, unsigned neighbor_kinds, const NeighborList<D>& neighbors,
+[[gnu::flatten]] void gather_pairs(Index begin, Index end, unsigned neighbor_kinds, const NeighborList<D>& neighbors,
                   const Smoothing& kernel_in, const ParticleFields<D>& f_in, const Store& store,
                   const Terms&... terms) {
   // Local copies: the compiler then knows nothing in the loop writes to them.

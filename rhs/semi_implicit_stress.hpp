@@ -24,7 +24,9 @@ template <int D> Mat<D> semi_implicit_stress(const Mat<D>& S_old, const Mat<D>& 
   }
   Vector rhs;
   pack_symmetric<D>(S_old + dt * E, rhs.data());
-  const Vector s = A.partialPivLu().solve(rhs);
+  // A is I - dt (rotation operator), far from singular for any stable step. Eigen inverts fixed
+  // sizes up to 4x4 in closed form (cofactors): a general LU here took 15 % of the plate's time.
+  const Vector s = A.inverse() * rhs;
   return unpack_symmetric<D>(s.data());
 }
 

@@ -129,6 +129,30 @@ TEST_CASE("the artificial stress is zero in compression and opposes tension", "[
   CHECK(artificial_stress_tensor<3>(t3, rho, e)(2, 2) == Approx(-e * 1e4 / (rho * rho)));
 }
 
+TEST_CASE("the 2D artificial stress (closed form) agrees with the principal-axes construction", "[solid]") {
+  const double e = 0.3, rho = 1100.0;
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1e5, 1e5);
+  int tension_both = 0, tension_one = 0, none = 0;
+  for (int k = 0; k < 300; ++k) {
+    Mat<2> sigma;
+    sigma << u(gen), u(gen), 0.0, u(gen);
+    sigma(1, 0) = sigma(0, 1);
+    if (k % 3 == 0) sigma += 1.5e5 * Mat<2>::Identity();  // some with both principal stresses in tension
+    Eigen::SelfAdjointEigenSolver<Mat<2>> eig(sigma);
+    Vec<2> r;
+    for (int a = 0; a < 2; ++a) r[a] = std::max(eig.eigenvalues()[a], 0.0) * -e / (rho * rho);
+    const Mat<2> expected = eig.eigenvectors() * r.asDiagonal() * eig.eigenvectors().transpose();
+    const Mat<2> R = artificial_stress_tensor<2>(sigma, rho, e);
+    CHECK((R - expected).norm() <= 1e-12 * (sigma.norm() * e / (rho * rho)));
+    const int positive = (eig.eigenvalues().array() > 0.0).count();
+    (positive == 2 ? tension_both : positive == 1 ? tension_one : none)++;
+  }
+  CHECK(tension_both > 20);
+  CHECK(tension_one > 20);
+  CHECK(none > 20);
+}
+
 TEST_CASE("solid pair forces conserve linear momentum", "[solid]") {
   std::mt19937 gen(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
