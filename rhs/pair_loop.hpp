@@ -5,6 +5,8 @@
 //   void finish(Index i, const ParticleFields<D>&, RateAccumulator<D>&) const
 // Rates are gathered onto i only (no writes to j, no atomics), so results do not depend on the
 // thread count. The terms of a pass are fixed at compile time: no branching on options inside.
+#include <algorithm>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <tuple>
@@ -49,17 +51,23 @@ template <int D, class Kernel> struct PairMeanSmoothing {
   }
 };
 
-constexpr unsigned kind_bit(Kind k) { return 1u << unsigned(k); }
-constexpr unsigned all_kinds = ~0u;
+/// Which neighbours a pass sums over: those with index in [begin, end). Particles are stored
+/// by kind (fluid, solid, walls) and each neighbour list is sorted by index, so a range is a
+/// kind and its neighbours are one stretch of the list, found by bisection: a pass over the
+/// solid's own neighbours never touches the fluid ones.
+struct NeighborRange {
+  Index begin = 0;
+  Index end = std::numeric_limits<Index>::max();
+  bool everything() const { return begin <= 0 && end == std::numeric_limits<Index>::max(); }
+};
 
-/// Sums the terms over the neighbours of particles [begin, end) whose kind is in neighbor_kinds
-/// (bit k set for Kind k), then stores them.
+/// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
 // force, out of line per pair).
 template <int D, class Smoothing, class Store, class... Terms>
-[[gnu::flatten]] void gather_pairs(Index begin, Index end, unsigned neighbor_kinds, const NeighborList<D>& neighbors,
-                  const Smoothing& kernel_in, const ParticleFields<D>& f_in, const Store& store,
-                  const Terms&... terms) {
+[[gnu::flatten]] void gather_pairs(Index begin, Index end, NeighborRange from, const NeighborList<D>& neighbors,
+                                   const Smoothing& kernel_in, const ParticleFields<D>& f_in, const Store& store,
+                                   const Terms&... terms) {
   // Local copies: the compiler then knows nothing in the loop writes to them.
   const Smoothing kernel = kernel_in;
   const ParticleFields<D> f = f_in;
@@ -69,9 +77,14 @@ template <int D, class Smoothing, class Store, class... Terms>
   for (Index i = begin; i < end; ++i) {
     RateAccumulator<D> acc;
     const Vec<D> r_i = f.r[i];
-    for (const Index* it = neighbors.begin(i); it != neighbors.end(i); ++it) {
+    const Index* first = neighbors.begin(i);
+    const Index* last = neighbors.end(i);
+    if (!from.everything()) {
+      first = std::lower_bound(first, last, from.begin);
+      last = std::lower_bound(first, last, from.end);
+    }
+    for (const Index* it = first; it != last; ++it) {
       const Index j = *it;
-      if (!(neighbor_kinds >> unsigned(f.kind[j]) & 1u)) continue;
       PairGeom<D> g;
       g.r_ij = r_i - f.r[j];
       const Real d2 = g.r_ij.squaredNorm();
@@ -98,10 +111,10 @@ template <int D, class Smoothing, class Store, class... Terms>
 }
 
 /// One fused sweep over a range of particles with a fixed set of terms, behind a virtual call
-/// so the right-hand side can hold the passes a scene asked for. Only neighbours of the kinds in
-/// neighbor_kinds take part (e.g. a solid's own stress waves from its solid neighbours alone).
+/// so the right-hand side can hold the passes a scene asked for. Only the neighbours in
+/// `neighbors` take part (e.g. a solid's own stress waves from its solid neighbours alone).
 template <int D> struct PairPass {
-  unsigned neighbor_kinds = all_kinds;
+  NeighborRange neighbors;
   virtual ~PairPass() = default;
   virtual void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const = 0;
 };
@@ -117,7 +130,7 @@ struct TermsPass final : PairPass<D> {
       : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {}
 
   void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const override {
-    std::apply([&](const auto&... t) { gather_pairs<D>(begin, end, this->neighbor_kinds, neighbors, kernel, f, store, t...); },
+    std::apply([&](const auto&... t) { gather_pairs<D>(begin, end, this->neighbors, neighbors, kernel, f, store, t...); },
                terms);
   }
 };

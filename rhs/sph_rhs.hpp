@@ -98,6 +98,9 @@ template <int D> class SphRhs final : public OdeSystem {
     if (!(scene.solid_begin >= 0 && scene.solid_begin <= scene.clamp_begin && scene.clamp_begin <= scene.n_moving &&
           scene.n_moving <= n))
       throw std::logic_error("scene particle ranges are inconsistent");
+    for (Index i = 0; i < n; ++i)  // the passes pick neighbours of a kind by index range
+      if (P.kind[i] != (i < scene.solid_begin ? Kind::fluid : i < scene.n_moving ? Kind::solid : Kind::wall))
+        throw std::logic_error("particles must be stored by kind: fluid, then solid, then walls");
     if (scene.has_solid() && !(scene.solid.rest_density > 0.0))
       throw std::logic_error("scene has solid particles but no solid material (set solid_begin = n_moving for fluid only)");
     if (scene.variable_spacing()) {
@@ -335,14 +338,14 @@ template <int D> class SphRhs final : public OdeSystem {
           when(Term::continuity, Continuity<D>{}),
           when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
           when(Term::artificial_viscosity, viscosity), when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}));
-      solid_internal_pass_->neighbor_kinds = kind_bit(Kind::solid);
+      solid_internal_pass_->neighbors = {F, M};
       if (s.has_fluid() || s.has(Term::gravity)) {
         solid_coupling_pass_ = make_pass<D>(
             F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
             when(Term::continuity, Continuity<D>{}), when(Term::artificial_viscosity, viscosity),
             when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),  // the reaction to the fluid's drag
             when(Term::barrier_force, BarrierReaction<D>{inv_barrier_step}), when(Term::gravity, Gravity<D>{s.gravity}));
-        solid_coupling_pass_->neighbor_kinds = kind_bit(Kind::fluid);
+        solid_coupling_pass_->neighbors = {0, F};
       }
       if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)
         normal_pass_ = make_pass<D>(F, M, kernel, StoreColourNormal<D>{&on_interface_, normal_.data()},

@@ -40,7 +40,7 @@ template <int D> double linear_gradient_error(double h_factor) {
   f.kind = P.kind.data();
   Vec<D> a;
   for (int d = 0; d < D; ++d) a[d] = 1.0 + 0.5 * d;
-  gather_pairs<D>(0, n, all_kinds, list, UniformSmoothing<CubicSpline<D>>{kernel}, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});
+  gather_pairs<D>(0, n, NeighborRange{}, list, UniformSmoothing<CubicSpline<D>>{kernel}, f, KeepAcceleration<D>{&grad}, LinearFieldGradient<D>{a});
   // Interior particles: full support inside the block.
   int checked = 0;
   double worst = 0.0;
@@ -53,6 +53,17 @@ template <int D> double linear_gradient_error(double h_factor) {
   REQUIRE(checked > 3);
   return worst;
 }
+
+/// Test term: sum_j (j + 1) W_ij, into acc.drhodt (which neighbours, and each once).
+template <int D> struct IndexWeightedKernelSum {
+  void interact(Index, Index j, const PairGeom<D>& g, const ParticleFields<D>&, RateAccumulator<D>& acc) const {
+    acc.drhodt += Real(j + 1) * g.W_ij;
+  }
+};
+template <int D> struct KeepDensityRate {
+  std::vector<Real>* out;
+  void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const { (*out)[i] = acc.drhodt; }
+};
 
 /// The uncorrected SPH gradient on a lattice is exact up to the lattice's discrete moment of the
 /// kernel gradient, sum_j V_j (x_j - x_i) (x) gradW_ij = I (1 + e), with e ~ 1 % at h = 1.3 dx
@@ -118,6 +129,33 @@ template <int D> void momentum_test() {
 
 TEST_CASE("SPH gradient of a linear field is exact in the interior (2D)", "[sph]") { linear_gradient_test<2>(); }
 TEST_CASE("SPH gradient of a linear field is exact in the interior (3D)", "[sph]") { linear_gradient_test<3>(); }
+
+TEST_CASE("a pass over a neighbour range sums exactly the pairs in it, as a brute-force loop does", "[sph]") {
+  const double dx = 0.01, h = 1.3 * dx;
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(0.0, 10 * dx);
+  ParticleSet<2> P;
+  for (int k = 0; k < 300; ++k) P.add(Vec<2>(u(gen), u(gen)), 1.0, 1000.0, Kind::fluid, 0);
+  const Index n = P.size();
+  const CubicSpline<2> kernel(h);
+  NeighborList<2> list(Vec<2>::Constant(-dx), Vec<2>::Constant(11 * dx), kernel.support(), 0.2 * dx);
+  list.update(P.position, n);
+  ParticleFields<2> f{};
+  f.r = P.position.data(), f.rho = P.density.data(), f.kind = P.kind.data();
+  for (const NeighborRange range : {NeighborRange{}, NeighborRange{0, 120}, NeighborRange{120, 250}, NeighborRange{250, n}}) {
+    std::vector<Real> sum(std::size_t(n), 0.0);
+    gather_pairs<2>(0, n, range, list, UniformSmoothing<CubicSpline<2>>{kernel}, f, KeepDensityRate<2>{&sum},
+                    IndexWeightedKernelSum<2>{});
+    for (Index i = 0; i < n; ++i) {
+      double expected = 0.0;
+      for (Index j = std::max<Index>(range.begin, 0); j < std::min(range.end, n); ++j) {
+        const double d = (P.position[i] - P.position[j]).norm();
+        if (j != i && d < 2.0 * h) expected += double(j + 1) * kernel.value(d);
+      }
+      CHECK(sum[i] == Approx(expected).epsilon(1e-12).margin(1e-300));
+    }
+  }
+}
 
 TEST_CASE("pair forces conserve linear momentum (2D), also with variable smoothing lengths", "[sph]") { momentum_test<2>(); }
 TEST_CASE("pair forces conserve linear momentum (3D), also with variable smoothing lengths", "[sph]") { momentum_test<3>(); }
