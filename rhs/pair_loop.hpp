@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <tuple>
+#include <vector>
 
 #include "rhs/pair_geometry.hpp"
 #include "src/neighbors/neighbor_list.hpp"
@@ -51,6 +52,12 @@ template <int D, class Kernel> struct PairMeanSmoothing {
   }
 };
 
+/// A neighbour j inside the support and the geometry of its pair with the particle summed onto.
+template <int D> struct NeighborGeom {
+  Index j;
+  PairGeom<D> g;
+};
+
 /// Which neighbours a pass sums over: those with index in [begin, end). Particles are stored
 /// by kind (fluid, solid, walls) and each neighbour list is sorted by index, so a range is a
 /// kind and its neighbours are one stretch of the list, found by bisection: a pass over the
@@ -62,6 +69,11 @@ struct NeighborRange {
 };
 
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
+/// Two loops per particle: the first computes the geometry of every neighbour inside the
+/// support into a small buffer (independent iterations, no branch on the data, so the CPU
+/// overlaps their square roots and divisions); the second applies the terms, whose sums onto i
+/// are the only chain from one neighbour to the next. A single loop doing both ran at the
+/// latency of one pair's whole chain.
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
 // force, out of line per pair).
 template <int D, class Smoothing, class Store, class... Terms>
@@ -75,33 +87,40 @@ template <int D, class Smoothing, class Store, class... Terms>
   // each i is computed alone, so the schedule does not change the results.
 #pragma omp parallel for schedule(dynamic, 128)
   for (Index i = begin; i < end; ++i) {
-    RateAccumulator<D> acc;
     const Vec<D> r_i = f.r[i];
+    const Real rho_i = f.rho[i];
     const Index* first = neighbors.begin(i);
     const Index* last = neighbors.end(i);
     if (!from.everything()) {
       first = std::lower_bound(first, last, from.begin);
       last = std::lower_bound(first, last, from.end);
     }
+    // Grows to the largest neighbour count once per thread, then is reused.
+    thread_local std::vector<NeighborGeom<D>> inside;
+    if (inside.size() < static_cast<std::size_t>(last - first)) inside.resize(last - first);
+    std::size_t n = 0;
     for (const Index* it = first; it != last; ++it) {
       const Index j = *it;
-      PairGeom<D> g;
+      NeighborGeom<D>& ng = inside[n];
+      PairGeom<D>& g = ng.g;
+      ng.j = j;
       g.r_ij = r_i - f.r[j];
       const Real d2 = g.r_ij.squaredNorm();
       g.h_ij = kernel.pair_h(i, j);
-      if (d2 >= 4.0 * sq(g.h_ij)) continue;  // support 2h
       g.d_ij = std::sqrt(d2);
       const Real eta2 = 0.01 * sq(g.h_ij);
       Real dW_dr;
       kernel.evaluate(i, j, g.d_ij, g.h_ij, g.W_ij, dW_dr);
       // One division for three reciprocals: divisions dominate the cost of a pair.
-      const Real a = d2 + eta2, b = f.rho[i] + f.rho[j];
+      const Real a = d2 + eta2, b = rho_i + f.rho[j];
       const Real q = 1.0 / (g.d_ij * a * b);
       g.inv_r2_eta2 = g.d_ij * b * q;
       g.inv_rho_sum = g.d_ij * a * q;
       g.gradW_ij = (dW_dr * a * b * q) * g.r_ij;
-      (terms.interact(i, j, g, f, acc), ...);
+      n += d2 < 4.0 * sq(g.h_ij);  // kept only inside the support 2h
     }
+    RateAccumulator<D> acc;
+    for (std::size_t k = 0; k < n; ++k) (terms.interact(i, inside[k].j, inside[k].g, f, acc), ...);
     auto finish = [&](const auto& term) {
       if constexpr (requires { term.finish(i, f, acc); }) term.finish(i, f, acc);
     };
