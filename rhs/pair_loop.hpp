@@ -117,7 +117,9 @@ template <int D, class Smoothing, class Store, class... Terms>
       g.inv_r2_eta2 = g.d_ij * b * q;
       g.inv_rho_sum = g.d_ij * a * q;
       g.gradW_ij = (dW_dr * a * b * q) * g.r_ij;
-      n += d2 < 4.0 * sq(g.h_ij);  // kept only inside the support 2h
+      // Kept only inside the support 2h; a NaN position stays in, so its rates turn NaN and
+      // the divergence check catches it.
+      n += !(d2 >= 4.0 * sq(g.h_ij));
     }
     RateAccumulator<D> acc;
     for (std::size_t k = 0; k < n; ++k) (terms.interact(i, inside[k].j, inside[k].g, f, acc), ...);
