@@ -70,10 +70,10 @@ struct NeighborRange {
 
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 /// Two loops per particle: the first computes the geometry of every neighbour inside the
-/// support into a small buffer (independent iterations, no branch on the data, so the CPU
-/// overlaps their square roots and divisions); the second applies the terms, whose sums onto i
-/// are the only chain from one neighbour to the next. A single loop doing both ran at the
-/// latency of one pair's whole chain.
+/// support into a small buffer (independent iterations, and no branch on whether a neighbour
+/// is inside, so the CPU overlaps their square roots and divisions); the second applies the
+/// terms, whose sums onto i are the only chain from one neighbour to the next. One loop doing
+/// both was 10 % slower (docs/performance.md).
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
 // force, out of line per pair).
 template <int D, class Smoothing, class Store, class... Terms>
