@@ -73,7 +73,7 @@ struct NeighborRange {
 /// support into a small buffer (independent iterations, and no branch on whether a neighbour
 /// is inside, so the CPU overlaps their square roots and divisions); the second applies the
 /// terms, whose sums onto i are the only chain from one neighbour to the next. One loop doing
-/// both was 10 % slower (docs/performance.md).
+/// both was about 9 % slower on one thread (docs/performance.md).
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
 // force, out of line per pair).
 template <int D, class Smoothing, class Store, class... Terms>
