@@ -14,6 +14,9 @@ void declare_solid_parameters(Parameters& p, double rho, double bulk, double she
   p.boolean("artificial_stress", true, "Gray's artificial stress against the tensile instability (Eq. 29-36)");
   p.real("artificial_stress_e", 0.3, "", "artificial stress factor e", C::non_negative);
   p.real("artificial_stress_n", 4.0, "", "artificial stress exponent n", C::positive);
+  p.boolean("kernel_correction", false,
+            "first-order kernel-gradient correction in the solid's velocity gradient, density rate and stress force "
+            "(Bonet & Lok 1999; not the paper's method)");
   p.text("stress_update", "semi_implicit", "pc's stress update: semi_implicit (Eq. 28) or explicit (the Jaumann rate, Eq. 6)",
          {"semi_implicit", "explicit"});
 }
@@ -47,6 +50,7 @@ template <int D> void setup_solid(Scene<D>& s, const Parameters& p) {
   s.stress_scale = s.solid.shear_modulus;
   s.terms.insert({Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force});
   if (p.get_bool("artificial_stress")) s.terms.insert(Term::artificial_stress);
+  if (p.get_bool("kernel_correction")) s.terms.insert(Term::kernel_correction);
 }
 
 template void setup_solid<2>(Scene<2>&, const Parameters&);

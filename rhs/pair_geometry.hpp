@@ -24,6 +24,7 @@ template <int D> struct ParticleFields {
   const Mat<D>* stress_over_rho2;   // sigma / rho^2 = (S - P I) / rho^2
   const Mat<D>* artificial_stress;  // R (Eq. 29-36), already divided by rho^2
   const Vec<D>* normal;             // interface normal into the fluid; zero off the interface
+  const Mat<D>* kernel_correction;  // C_i of kernel_correction.hpp (the option's runs only)
 };
 
 /// Geometry of the pair (i, j): r_ij = r_i - r_j, d_ij = |r_ij|, W_ij, gradW_ij = grad_i W(r_ij),
@@ -49,6 +50,7 @@ template <int D> struct RateAccumulator {
   Mat<D> strain_term = Mat<D>::Zero();        // 2 G (D - tr(D)/3 I) [Pa/s]
   Mat<D> dSdt = Mat<D>::Zero();               // [Pa/s]
   Vec<D> colour_gradient = Vec<D>::Zero();    // grad of the solid's colour function [1/m]
+  Mat<D> kernel_moment = Mat<D>::Zero();      // M_i of kernel_correction.hpp
 };
 
 }  // namespace sphfsi

@@ -20,6 +20,7 @@
 #include "rhs/interface_normal.hpp"
 #include "rhs/laminar_viscosity.hpp"
 #include "rhs/jaumann_stress_rate.hpp"
+#include "rhs/kernel_correction.hpp"
 #include "rhs/pair_loop.hpp"
 #include "rhs/pressure_force.hpp"
 #include "rhs/semi_implicit_stress.hpp"
@@ -126,13 +127,14 @@ template <int D> class SphRhs final : public OdeSystem {
     deviatoric_.assign(std::size_t(n), Mat<D>::Zero());
     stress_over_rho2_.assign(std::size_t(n), Mat<D>::Zero());
     artificial_stress_.assign(std::size_t(n), Mat<D>::Zero());
+    if (scene.has(Term::kernel_correction)) kernel_correction_.assign(std::size_t(n), Mat<D>::Identity());
     strain_term_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
     spin_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
     fields_ = {position_.data(),         velocity_.data(),          nullptr,
                pressure_.data(),         P.mass.data(),             smoothing_length_.data(),
                P.kind.data(),            volume_.data(),            p_over_rho2_.data(),
                deviatoric_.data(),       stress_over_rho2_.data(),  artificial_stress_.data(),
-               normal_.data()};
+               normal_.data(),           kernel_correction_.empty() ? nullptr : kernel_correction_.data()};
     target_.solid_begin = layout_.solid_begin;
     target_.strain_term = strain_term_.data();
     target_.spin = spin_.data();
@@ -273,6 +275,7 @@ template <int D> class SphRhs final : public OdeSystem {
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
     target_.dSdt = ydot + layout_.stress_offset();
+    if (correction_pass_) correct_stress_force();
     if (!fast_part) update_normals();
     return start;
   }
@@ -332,13 +335,21 @@ template <int D> class SphRhs final : public OdeSystem {
       const Real l0 = s.solid_options.particle_spacing > 0.0 ? s.solid_options.particle_spacing : s.spacing;
       const Real W_l0 = Kernel(s.smoothing_length_of(F)).value(l0);
       const ArtificialViscosity<D> viscosity{s.options.alpha, s.fluid.sound_speed, solid_c};
+      const bool corrected = s.has(Term::kernel_correction);
       solid_internal_pass_ = make_pass<D>(
-          F, M, kernel, StoreSolidRates<D>{&target_},
-          std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
-          when(Term::continuity, Continuity<D>{}),
+          F, M, kernel, StoreSolidRates<D>{&target_}, std::tuple<SolidStressForce<D>, VelocityGradient<D>>{},
+          // The corrected velocity gradient brings its own density rate, in place of Eq. 18's.
+          when(Term::kernel_correction, CorrectedVelocityGradient<D>{}),
+          std::optional(JaumannStressRate<D>{s.solid.shear_modulus}),
+          corrected ? std::nullopt : when(Term::continuity, Continuity<D>{}),
           when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
           when(Term::artificial_viscosity, viscosity), when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}));
       solid_internal_pass_->neighbors = {F, M};
+      if (corrected) {
+        correction_pass_ = make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data()},
+                                        std::tuple<KernelMoment<D>>{});
+        correction_pass_->neighbors = {F, M};
+      }
       if (s.has_fluid() || s.has(Term::gravity)) {
         solid_coupling_pass_ = make_pass<D>(
             F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
@@ -360,6 +371,16 @@ template <int D> class SphRhs final : public OdeSystem {
       summation_pass_ = make_pass<D>(0, F, kernel, StoreDensityRate<D>{&target_},
                                      std::tuple<DensitySummation<D>>{{unit_self_weight, solid_mass_factor}});
     }
+  }
+
+  /// The kernel correction at the current positions, and sigma_i C_i / rho_i^2 in place of
+  /// sigma_i / rho_i^2, so SolidStressForce sums m_j (sigma_i C_i / rho_i^2 + sigma_j C_j / rho_j^2)
+  /// gradW_ij: the corrected gradient, still equal and opposite for each pair.
+  void correct_stress_force() {
+    correction_pass_->run(neighbors_, fields_);
+#pragma omp parallel for schedule(static)
+    for (Index i = layout_.solid_begin; i < layout_.n_moving; ++i)
+      stress_over_rho2_[i] = stress_over_rho2_[i] * kernel_correction_[i];
   }
 
   /// Interface normals from the current positions: Eq. 39-40 along the interface chains, or the
@@ -477,11 +498,12 @@ template <int D> class SphRhs final : public OdeSystem {
   std::vector<Real> pressure_, volume_, p_over_rho2_;
   std::vector<Mat<D>> deviatoric_, stress_over_rho2_, artificial_stress_;
   std::vector<Mat<D>> strain_term_, spin_;  // per solid particle, from the last evaluation
+  std::vector<Mat<D>> kernel_correction_;   // C_i (kernel_correction.hpp); empty unless the option is on
   ParticleFields<D> fields_;
   RateTarget<D> target_;
   std::vector<std::unique_ptr<PairPass<D>>> passes_;
   std::unique_ptr<PairPass<D>> solid_internal_pass_, solid_coupling_pass_;  // see rhs_fast()
-  std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_;
+  std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_, correction_pass_;
   Real a_max_ = 0.0;
   long evaluations_ = 0;
   double seconds_ = 0.0;

@@ -28,6 +28,7 @@ enum class Term {
   solid_stress_force,    // Eq. 21 (solid)
   artificial_stress,     // Eq. 29-36 (solid, Gray et al. 2001)
   barrier_force,         // Eq. 37-38 (fluid-solid interface)
+  kernel_correction,     // first-order corrected kernel gradient in the solid (an option, not the paper's)
 };
 inline const char* term_name(Term t) {
   switch (t) {
@@ -45,6 +46,7 @@ inline const char* term_name(Term t) {
     case Term::solid_stress_force: return "solid_stress_force";
     case Term::artificial_stress: return "artificial_stress";
     case Term::barrier_force: return "barrier_force";
+    case Term::kernel_correction: return "kernel_correction";
   }
   return "?";
 }

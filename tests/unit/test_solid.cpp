@@ -106,6 +106,36 @@ TEST_CASE("a uniform small compression gives Hooke's stress rate", "[solid]") {
   CHECK(checked > 4);
 }
 
+TEST_CASE("with the kernel correction a linear field has its exact strain rate at every particle", "[solid]") {
+  // Compression, stretch and shear together; positions jittered: the correction is exact for
+  // any arrangement whose kernel moment is invertible, the faces and corners included.
+  Mat<2> A;
+  A << -0.01, 0.004, 0.002, 0.006;
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Scene<2> s = solid_block(A, Mat<2>::Zero(), false);
+  for (auto& x : s.particles.position) x += 0.1 * DX * Vec<2>(u(gen), u(gen));
+  for (Index i = 0; i < s.particles.size(); ++i) s.particles.velocity[i] = A * s.particles.position[i];
+  SphRhs<2> plain(s);
+  s.terms.insert(Term::kernel_correction);
+  SphRhs<2> corrected(s);
+  const auto e_plain = evaluate(s, plain, Mat<2>::Zero());
+  const auto e = evaluate(s, corrected, Mat<2>::Zero());
+  const Mat<2> D = 0.5 * (A + A.transpose());
+  const Mat<2> hooke = (K - 2.0 * G / 3.0) * D.trace() * Mat<2>::Identity() + 2.0 * G * D;
+  auto stress_rate = [&](const SphRhs<2>& rhs, const Evaluated& ev, Index i) {
+    const Mat<2> dSdt = unpack_symmetric<2>(rhs.layout().stress(ev.ydot.data(), i));
+    return Mat<2>(dSdt - K / RHO * rhs.layout().density(ev.ydot.data(), i) * Mat<2>::Identity());
+  };
+  double worst_plain = 0.0;
+  for (Index i = 0; i < s.n_moving; ++i) {
+    CHECK((stress_rate(corrected, e, i) - hooke).norm() < 1e-9 * hooke.norm());
+    worst_plain = std::max(worst_plain, (stress_rate(plain, e_plain, i) - hooke).norm() / hooke.norm());
+  }
+  // Without it the particles at the faces see a fraction of the strain: what the correction is for.
+  CHECK(worst_plain > 0.3);
+}
+
 TEST_CASE("the artificial stress is zero in compression and opposes tension", "[solid]") {
   const double e = 0.3, rho = 1000.0;
   Mat<2> compression;
@@ -157,6 +187,7 @@ TEST_CASE("solid pair forces conserve linear momentum", "[solid]") {
   std::mt19937 gen(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Scene<2> s = solid_block(Mat<2>::Zero(), Mat<2>::Zero(), true);
+  if (GENERATE(false, true)) s.terms.insert(Term::kernel_correction);
   for (auto& x : s.particles.position) x += 0.2 * DX * Vec<2>(u(gen), u(gen));
   for (auto& v : s.particles.velocity) v = Vec<2>(u(gen), u(gen));
   for (auto& r : s.particles.density) r = RHO * (1.0 + 0.01 * u(gen));

@@ -1,0 +1,46 @@
+#pragma once
+// First-order kernel-gradient correction of the solid (Randles & Libersky 1996; Bonet & Lok 1999;
+// SPHinXsys corrects its solids the same way). Not part of the paper's method: an option
+// (`kernel_correction`), off by default.
+//
+// Why: where the support is cut (the plate's faces), sum_j V_j (x_j - x_i) (x) gradW_ij falls
+// below the identity, so the velocity gradient of Eq. 23 sees only part of the strain of the
+// outer fibres, which carry the bending; the uncorrected plate is softer than the continuum
+// (docs/validation.md). With the corrected gradient C_i gradW_ij, C_i = M_i^-T,
+//   M_i = sum_j V_j (x_j - x_i) (x) gradW_ij      (the velocity gradient of Eq. 23 for v = x),
+// a linear velocity field has its exact gradient at every particle.
+#include <cmath>
+
+#include "rhs/pair_geometry.hpp"
+
+namespace sphfsi {
+
+/// M_i over the solid neighbours (the pass's range).
+template <int D> struct KernelMoment {
+  void interact(Index, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    acc.kernel_moment.noalias() -= f.volume[j] * g.r_ij * g.gradW_ij.transpose();
+  }
+};
+/// C_i = M_i^-T; the identity where M_i is too close to singular to invert (a particle with
+/// neighbours on one line only), i.e. no correction there.
+template <int D> struct StoreKernelCorrection {
+  Mat<D>* correction;
+  void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const {
+    const Real det = acc.kernel_moment.determinant();
+    correction[i] = det > 1e-3 ? Mat<D>(acc.kernel_moment.transpose().inverse()) : Mat<D>::Identity();
+  }
+};
+
+/// Applies C_i to the velocity gradient gathered by VelocityGradient (L_i = L_i C_i^T, the same
+/// as correcting each pair's gradW) before the stress rate reads it, and takes the solid's
+/// density rate from it, drho_i/dt = -rho_i tr(L_i): the continuity equation with the corrected
+/// gradient (the uncorrected tr(L_i) is exactly Eq. 18's sum over the same neighbours).
+template <int D> struct CorrectedVelocityGradient {
+  void interact(Index, Index, const PairGeom<D>&, const ParticleFields<D>&, RateAccumulator<D>&) const {}
+  void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    acc.velocity_gradient = acc.velocity_gradient * f.kernel_correction[i].transpose();
+    acc.drhodt -= f.rho[i] * acc.velocity_gradient.trace();
+  }
+};
+
+}  // namespace sphfsi
