@@ -9,7 +9,7 @@ with the kernel correction (`kernel_correction=true`), and with both changes.
 One `sphfsi sweep` (members in parallel; a rerun skips the finished ones), 1 N/kg so that the
 plate stays in the small-deflection range where the linear FEM holds (the FEM at 10 N/kg,
 scaled by 1/10: it is linear), t = 0-0.3 s (past the first peak). Prints the table of
-docs/validation.md and writes docs/figures/plate_load_convergence.png. About 20 min on 2 cores.
+docs/validation.md and writes docs/figures/plate_load_convergence.png. About 45 min on 2 cores.
 """
 import argparse
 import csv
