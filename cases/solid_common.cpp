@@ -50,7 +50,10 @@ template <int D> void setup_solid(Scene<D>& s, const Parameters& p) {
   s.stress_scale = s.solid.shear_modulus;
   s.terms.insert({Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force});
   if (p.get_bool("artificial_stress")) s.terms.insert(Term::artificial_stress);
-  if (p.get_bool("kernel_correction")) s.terms.insert(Term::kernel_correction);
+  if (p.get_bool("kernel_correction")) {
+    if (!s.has(Term::continuity)) throw InputError("kernel_correction needs density = continuity (it corrects the continuity sum)");
+    s.terms.insert(Term::kernel_correction);
+  }
 }
 
 template void setup_solid<2>(Scene<2>&, const Parameters&);

@@ -31,16 +31,4 @@ template <int D> struct StoreKernelCorrection {
   }
 };
 
-/// Applies C_i to the velocity gradient gathered by VelocityGradient (L_i = L_i C_i^T, the same
-/// as correcting each pair's gradW) before the stress rate reads it, and takes the solid's
-/// density rate from it, drho_i/dt = -rho_i tr(L_i): the continuity equation with the corrected
-/// gradient (the uncorrected tr(L_i) is exactly Eq. 18's sum over the same neighbours).
-template <int D> struct CorrectedVelocityGradient {
-  void interact(Index, Index, const PairGeom<D>&, const ParticleFields<D>&, RateAccumulator<D>&) const {}
-  void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
-    acc.velocity_gradient = acc.velocity_gradient * f.kernel_correction[i].transpose();
-    acc.drhodt -= f.rho[i] * acc.velocity_gradient.trace();
-  }
-};
-
 }  // namespace sphfsi

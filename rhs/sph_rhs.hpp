@@ -336,12 +336,12 @@ template <int D> class SphRhs final : public OdeSystem {
       const Real W_l0 = Kernel(s.smoothing_length_of(F)).value(l0);
       const ArtificialViscosity<D> viscosity{s.options.alpha, s.fluid.sound_speed, solid_c};
       const bool corrected = s.has(Term::kernel_correction);
+      if (corrected && !s.has(Term::continuity))
+        throw std::logic_error("the kernel correction corrects the continuity sum: it needs density by continuity");
       solid_internal_pass_ = make_pass<D>(
-          F, M, kernel, StoreSolidRates<D>{&target_}, std::tuple<SolidStressForce<D>, VelocityGradient<D>>{},
-          // The corrected velocity gradient brings its own density rate, in place of Eq. 18's.
-          when(Term::kernel_correction, CorrectedVelocityGradient<D>{}),
-          std::optional(JaumannStressRate<D>{s.solid.shear_modulus}),
-          corrected ? std::nullopt : when(Term::continuity, Continuity<D>{}),
+          F, M, kernel, StoreSolidRates<D>{&target_},
+          std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
+          when(Term::continuity, Continuity<D>{}),
           when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
           when(Term::artificial_viscosity, viscosity), when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}));
       solid_internal_pass_->neighbors = {F, M};
