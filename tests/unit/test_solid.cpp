@@ -116,11 +116,12 @@ TEST_CASE("with the kernel correction a linear field has its exact strain rate a
   Scene<2> s = solid_block(A, Mat<2>::Zero(), false);
   for (auto& x : s.particles.position) x += 0.1 * DX * Vec<2>(u(gen), u(gen));
   for (Index i = 0; i < s.particles.size(); ++i) s.particles.velocity[i] = A * s.particles.position[i];
-  SphRhs<2> plain(s);
-  s.terms.insert(Term::kernel_correction);
-  SphRhs<2> corrected(s);
+  // Two scenes: a right-hand side keeps a reference to its scene.
+  Scene<2> s_corrected = s;
+  s_corrected.terms.insert(Term::kernel_correction);
+  SphRhs<2> plain(s), corrected(s_corrected);
   const auto e_plain = evaluate(s, plain, Mat<2>::Zero());
-  const auto e = evaluate(s, corrected, Mat<2>::Zero());
+  const auto e = evaluate(s_corrected, corrected, Mat<2>::Zero());
   const Mat<2> D = 0.5 * (A + A.transpose());
   const Mat<2> hooke = (K - 2.0 * G / 3.0) * D.trace() * Mat<2>::Identity() + 2.0 * G * D;
   auto stress_rate = [&](const SphRhs<2>& rhs, const Evaluated& ev, Index i) {
