@@ -60,12 +60,15 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
 }
 
 std::vector<double> zero_crossings(const ProbeTable& probes, const std::string& column, double offset) {
-  const auto u = probes.column(column);
+  return zero_crossings(probes.time, probes.column(column), offset);
+}
+
+std::vector<double> zero_crossings(const std::vector<double>& time, const std::vector<double>& u, double offset) {
   std::vector<double> t;
   for (std::size_t k = 1; k < u.size(); ++k) {
     const double a = u[k - 1] - offset, b = u[k] - offset;
-    if (probes.time[k - 1] > 0.0 && a != b && ((a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0)))
-      t.push_back(probes.time[k - 1] + (probes.time[k] - probes.time[k - 1]) * a / (a - b));
+    if (time[k - 1] > 0.0 && a != b && ((a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0)))
+      t.push_back(time[k - 1] + (time[k] - time[k - 1]) * a / (a - b));
   }
   return t;
 }

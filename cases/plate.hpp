@@ -19,5 +19,7 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name);
 
 /// Zero crossings of tip_uy - offset after t = 0, linearly interpolated.
 std::vector<double> zero_crossings(const ProbeTable& probes, const std::string& column, double offset);
+/// The same for a series u(t) given as two vectors.
+std::vector<double> zero_crossings(const std::vector<double>& time, const std::vector<double>& u, double offset);
 
 }  // namespace sphfsi

@@ -17,6 +17,11 @@ void declare_solid_parameters(Parameters& p, double rho, double bulk, double she
   p.boolean("kernel_correction", false,
             "first-order kernel-gradient correction in the solid's velocity gradient, density rate and stress force "
             "(Bonet & Lok 1999; not the paper's method)");
+  p.text("solid_formulation", "updated_lagrangian",
+         "the solid's own sums: over its current neighbours (updated_lagrangian, the paper's) or over those of the "
+         "initial configuration with the corrected gradient (total_lagrangian: no tensile instability, so no "
+         "artificial stress; not the paper's method)",
+         {"updated_lagrangian", "total_lagrangian"});
   p.text("stress_update", "semi_implicit", "pc's stress update: semi_implicit (Eq. 28) or explicit (the Jaumann rate, Eq. 6)",
          {"semi_implicit", "explicit"});
 }
@@ -49,7 +54,13 @@ template <int D> void setup_solid(Scene<D>& s, const Parameters& p) {
   s.solid_options.semi_implicit_stress = p.get_text("stress_update") == "semi_implicit";
   s.stress_scale = s.solid.shear_modulus;
   s.terms.insert({Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force});
-  if (p.get_bool("artificial_stress")) s.terms.insert(Term::artificial_stress);
+  if (p.get_text("solid_formulation") == "total_lagrangian") {
+    if (p.get_bool("kernel_correction"))
+      throw InputError("kernel_correction is part of solid_formulation = total_lagrangian: leave it off");
+    s.terms.insert(Term::total_lagrangian);  // its sums cannot clump: no artificial stress
+  } else if (p.get_bool("artificial_stress")) {
+    s.terms.insert(Term::artificial_stress);
+  }
   if (p.get_bool("kernel_correction")) {
     if (!s.has(Term::continuity)) throw InputError("kernel_correction needs density = continuity (it corrects the continuity sum)");
     s.terms.insert(Term::kernel_correction);

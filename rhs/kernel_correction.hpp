@@ -9,8 +9,6 @@
 // (docs/validation.md). With the corrected gradient C_i gradW_ij, C_i = M_i^-T,
 //   M_i = sum_j V_j (x_j - x_i) (x) gradW_ij      (the velocity gradient of Eq. 23 for v = x),
 // a linear velocity field has its exact gradient at every particle.
-#include <cmath>
-
 #include "rhs/pair_geometry.hpp"
 
 namespace sphfsi {
@@ -23,11 +21,13 @@ template <int D> struct KernelMoment {
 };
 /// C_i = M_i^-T; the identity where M_i is too close to singular to invert (a particle with
 /// neighbours on one line only), i.e. no correction there.
+template <int D> Mat<D> kernel_correction_of(const Mat<D>& moment) {
+  return moment.determinant() > 1e-3 ? Mat<D>(moment.transpose().inverse()) : Mat<D>::Identity();
+}
 template <int D> struct StoreKernelCorrection {
   Mat<D>* correction;
   void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const {
-    const Real det = acc.kernel_moment.determinant();
-    correction[i] = det > 1e-3 ? Mat<D>(acc.kernel_moment.transpose().inverse()) : Mat<D>::Identity();
+    correction[i] = kernel_correction_of<D>(acc.kernel_moment);
   }
 };
 

@@ -26,6 +26,7 @@
 #include "rhs/semi_implicit_stress.hpp"
 #include "rhs/solid_stress_force.hpp"
 #include "rhs/step_limits.hpp"
+#include "rhs/total_lagrangian_solid.hpp"
 #include "rhs/velocity_gradient.hpp"
 #include "rhs/xsph.hpp"
 #include "src/core/ode_system.hpp"
@@ -338,13 +339,23 @@ template <int D> class SphRhs final : public OdeSystem {
       const bool corrected = s.has(Term::kernel_correction);
       if (corrected && !s.has(Term::continuity))
         throw std::logic_error("the kernel correction corrects the continuity sum: it needs density by continuity");
-      solid_internal_pass_ = make_pass<D>(
-          F, M, kernel, StoreSolidRates<D>{&target_},
-          std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
-          when(Term::continuity, Continuity<D>{}),
-          when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
-          when(Term::artificial_viscosity, viscosity), when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid}));
-      solid_internal_pass_->neighbors = {F, M};
+      const auto xsph = when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid});
+      if (s.has(Term::total_lagrangian)) {
+        NeighborList<D> initial(s.domain_min, s.domain_max, 2.0 * s.options.smoothing_length, 0.0);
+        if (s.variable_spacing()) initial.use_pair_cutoffs(smoothing_length_);
+        solid_internal_pass_ = std::make_unique<TotalLagrangianSolid<D, Smoothing, StoreSolidRates<D>>>(
+            F, M, kernel, StoreSolidRates<D>{&target_}, s.particles.position, s.particles.mass.data(),
+            s.particles.density.data(), std::move(initial), JaumannStressRate<D>{s.solid.shear_modulus},
+            when(Term::artificial_viscosity, viscosity), xsph);
+      } else {
+        solid_internal_pass_ = make_pass<D>(
+            F, M, kernel, StoreSolidRates<D>{&target_},
+            std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
+            when(Term::continuity, Continuity<D>{}),
+            when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
+            when(Term::artificial_viscosity, viscosity), xsph);
+        solid_internal_pass_->neighbors = {F, M};
+      }
       if (corrected) {
         correction_pass_ = make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data()},
                                         std::tuple<KernelMoment<D>>{});

@@ -29,6 +29,7 @@ enum class Term {
   artificial_stress,     // Eq. 29-36 (solid, Gray et al. 2001)
   barrier_force,         // Eq. 37-38 (fluid-solid interface)
   kernel_correction,     // first-order corrected kernel gradient in the solid (an option, not the paper's)
+  total_lagrangian,      // the solid's own sums over its initial configuration (an option, not the paper's)
 };
 inline const char* term_name(Term t) {
   switch (t) {
@@ -47,6 +48,7 @@ inline const char* term_name(Term t) {
     case Term::artificial_stress: return "artificial_stress";
     case Term::barrier_force: return "barrier_force";
     case Term::kernel_correction: return "kernel_correction";
+    case Term::total_lagrangian: return "total_lagrangian";
   }
   return "?";
 }

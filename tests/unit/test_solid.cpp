@@ -137,6 +137,65 @@ TEST_CASE("with the kernel correction a linear field has its exact strain rate a
   CHECK(worst_plain > 0.3);
 }
 
+TEST_CASE("total Lagrangian: an affine deformation has its exact deformation gradient and strain rate", "[solid]") {
+  // The body deformed from its (jittered) initial positions X to x = B X and moving with
+  // v = A x: the corrected reference gradient gives F = B and L = dF F^-1 = A at every
+  // particle, the faces and corners included, so the stress rate is Hooke's for D = sym(A).
+  Mat<2> A, B;
+  A << -0.01, 0.004, 0.002, 0.006;
+  B << 1.02, 0.05, -0.03, 0.97;
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Scene<2> s = solid_block(A, Mat<2>::Zero(), false);
+  for (auto& x : s.particles.position) x += 0.1 * DX * Vec<2>(u(gen), u(gen));
+  s.terms.insert(Term::total_lagrangian);
+  SphRhs<2> rhs(s);
+  std::vector<Real> y(rhs.size()), ydot(rhs.size());
+  rhs.initial_state(y.data());
+  for (Index i = 0; i < s.n_moving; ++i) {
+    rhs.layout().position(y.data(), i) = B * s.particles.position[i];
+    rhs.layout().velocity(y.data(), i) = A * B * s.particles.position[i];
+  }
+  rhs.rhs(0.0, y.data(), ydot.data());
+  const Mat<2> D = 0.5 * (A + A.transpose());
+  const Mat<2> hooke = (K - 2.0 * G / 3.0) * D.trace() * Mat<2>::Identity() + 2.0 * G * D;
+  for (Index i = 0; i < s.n_moving; ++i) {
+    const Real drho = rhs.layout().density(ydot.data(), i);
+    CHECK(drho == Approx(-RHO * A.trace()).epsilon(1e-9));
+    const Mat<2> dsigma = unpack_symmetric<2>(rhs.layout().stress(ydot.data(), i)) - K / RHO * drho * Mat<2>::Identity();
+    CHECK((dsigma - hooke).norm() < 1e-9 * hooke.norm());
+  }
+}
+
+TEST_CASE("total Lagrangian: a uniformly stressed body deformed affinely has no internal force", "[solid]") {
+  // Uniform Cauchy stress in a body stretched and sheared from its initial positions: the
+  // divergence of P vanishes, so the interior particles (full support) feel no force; the
+  // faces carry the traction.
+  Mat<2> B, S0;
+  B << 1.03, 0.04, 0.0, 0.98;
+  S0 << 3e3, 1e3, 1e3, -2e3;
+  Scene<2> s = solid_block(Mat<2>::Zero(), S0, false);
+  s.terms.insert(Term::total_lagrangian);
+  SphRhs<2> rhs(s);
+  std::vector<Real> y(rhs.size()), ydot(rhs.size());
+  rhs.initial_state(y.data());
+  for (Index i = 0; i < s.n_moving; ++i) {
+    rhs.layout().position(y.data(), i) = B * s.particles.position[i];
+    pack_symmetric<2>(S0, rhs.layout().stress(y.data(), i));
+  }
+  rhs.rhs(0.0, y.data(), ydot.data());
+  const double scale = S0.norm() / (RHO * DX);  // the acceleration one layer of traction gives
+  double face = 0.0;
+  for (Index i = 0; i < s.n_moving; ++i) {
+    const double a = rhs.layout().velocity(ydot.data(), i).norm();
+    if (interior(s.particles.position[i]))
+      CHECK(a < 1e-9 * scale);
+    else
+      face = std::max(face, a);
+  }
+  CHECK(face > 0.1 * scale);
+}
+
 TEST_CASE("the artificial stress is zero in compression and opposes tension", "[solid]") {
   const double e = 0.3, rho = 1000.0;
   Mat<2> compression;
@@ -188,7 +247,12 @@ TEST_CASE("solid pair forces conserve linear momentum", "[solid]") {
   std::mt19937 gen(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Scene<2> s = solid_block(Mat<2>::Zero(), Mat<2>::Zero(), true);
-  if (GENERATE(false, true)) s.terms.insert(Term::kernel_correction);
+  const int variant = GENERATE(0, 1, 2);  // the paper's sums, kernel-corrected, total Lagrangian
+  if (variant == 1) s.terms.insert(Term::kernel_correction);
+  if (variant == 2) {
+    s.terms.insert(Term::total_lagrangian);
+    s.terms.erase(Term::artificial_stress);
+  }
   for (auto& x : s.particles.position) x += 0.2 * DX * Vec<2>(u(gen), u(gen));
   for (auto& v : s.particles.velocity) v = Vec<2>(u(gen), u(gen));
   for (auto& r : s.particles.density) r = RHO * (1.0 + 0.01 * u(gen));
@@ -196,6 +260,7 @@ TEST_CASE("solid pair forces conserve linear momentum", "[solid]") {
   std::vector<Real> y(rhs.size()), ydot(rhs.size());
   rhs.initial_state(y.data());
   for (Index i = 0; i < s.n_moving; ++i) {
+    rhs.layout().position(y.data(), i) += 0.1 * DX * Vec<2>(u(gen), u(gen));  // away from where the sums were set up
     Mat<2> S;
     S << 1e4 * u(gen), 1e4 * u(gen), 0.0, 1e4 * u(gen);
     S(1, 0) = S(0, 1);

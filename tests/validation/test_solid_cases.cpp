@@ -1,5 +1,7 @@
 // The oscillating plate at CI size against the paper's Table 1 (METHOD §6.2).
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
 
 #include "tests/run_case.hpp"
 
@@ -47,4 +49,22 @@ TEST_CASE("pc with the semi-implicit stress update and ERK give the same plate",
   REQUIRE(b["status"] == "completed");
   for (const char* key : {"amplitude_over_L", "period_c0_over_L"})
     CHECK(a["results"][key].get<double>() == Approx(b["results"][key].get<double>()).epsilon(0.005));
+}
+
+// The plate under the 10 N/kg against the plane-strain FEM (reference/plate_under_load,
+// analysis/plate_fem.py): the first peak of tip_uy within 5 %, and the period about the mean
+// within 5 % of the FEM's, measured the same way over the same 0.3 s. With the total-Lagrangian
+// solid (no tensile instability, no artificial stress) at dx = H/15: measured +2.9 % and +2.0 %.
+// The paper's updated-Lagrangian method is +19.6 % and +11.4 % here and converges to neither
+// (docs/validation.md), so it has no such test.
+TEST_CASE("plate under load at 10 N/kg (total Lagrangian) matches the FEM peak and period", "[validation][plate]") {
+  const auto r = run_case("plate-under-load",
+                          {{"dx", std::to_string(0.02 / 15)}, {"load", "10"}, {"solid_formulation", "total_lagrangian"},
+                           {"t_end", "0.3"}, {"frame_interval", "0.3"}},
+                          "plate-load-tl");
+  REQUIRE(r["status"] == "completed");
+  const auto& res = r["results"];
+  CHECK(std::abs(res["tip_uy_peak_relative_error"].get<double>()) < 0.05);
+  CHECK(std::abs(res["period_relative_error"].get<double>()) < 0.05);
+  CHECK(res["fem_period_s"].get<double>() == Approx(0.273).epsilon(0.01));  // the FEM's own, over 0-0.3 s
 }
