@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
 """Why the SPH plate under load is softer than the FEM: the first peak of the tip deflection
-against the plane-strain FEM (reference/plate_under_load) for four discretisations, each at
+against the plane-strain FEM (reference/plate_under_load) for five discretisations, each at
 dx = H/5, H/10, H/15, H/20: the paper's (artificial stress on), without the artificial stress,
-with the kernel correction (`kernel_correction=true`), and with both changes.
+with the kernel correction (`kernel_correction=true`), with both changes, and the
+total-Lagrangian solid (`solid_formulation=total_lagrangian`, no artificial stress).
 
     analysis/plate_load_convergence.py [--sphfsi build/sphfsi] [--out sweeps/plate-load-convergence]
 
-One `sphfsi sweep` (members in parallel; a rerun skips the finished ones), 1 N/kg so that the
+Two `sphfsi sweep`s (members in parallel; a rerun skips the finished ones), 1 N/kg so that the
 plate stays in the small-deflection range where the linear FEM holds (the FEM at 10 N/kg,
 scaled by 1/10: it is linear), t = 0-0.3 s (past the first peak). Prints the table of
-docs/validation.md and writes docs/figures/plate_load_convergence.png. About 45 min on 2 cores.
+docs/validation.md and writes docs/figures/plate_load_convergence.png. About 50 min on 2 cores.
 """
 import argparse
 import csv
@@ -27,11 +28,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 H = 0.02
 LOAD = 1.0
 RESOLUTIONS = (5, 10, 15, 20)  # particles across the thickness
-VARIANTS = [  # (label, artificial_stress, kernel_correction)
+VARIANTS = [  # (label, artificial_stress, kernel_correction); None: the total-Lagrangian sweep
     ("paper's method (artificial stress)", "true", "false"),
     ("no artificial stress", "false", "false"),
     ("kernel correction + artificial stress", "true", "true"),
     ("kernel correction, no artificial stress", "false", "true"),
+    ("total Lagrangian (no artificial stress)", None, None),
 ]
 
 
@@ -47,19 +49,24 @@ def main():
     ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "figures", "plate_load_convergence.png"))
     a = ap.parse_args()
 
-    dxs = [H / n for n in RESOLUTIONS]
-    subprocess.run([a.sphfsi, "sweep", "plate-under-load", "--out", a.out, "--no-plot",
-                    "--grid", "dx=" + ",".join(repr(dx) for dx in dxs),
-                    "--grid", "artificial_stress=true,false", "--grid", "kernel_correction=false,true",
-                    "--set", f"load={LOAD}", "t_end=0.3", "frame_interval=0.3"], check=True)
-    with open(os.path.join(a.out, "summary.csv")) as f:
-        rows = list(csv.DictReader(f))
+    grid_dx = ["--grid", "dx=" + ",".join(repr(H / n) for n in RESOLUTIONS)]
+    common = ["--no-plot", "--set", f"load={LOAD}", "t_end=0.3", "frame_interval=0.3"]
+    total_out = a.out + "-total-lagrangian"
+    subprocess.run([a.sphfsi, "sweep", "plate-under-load", "--out", a.out, *grid_dx,
+                    "--grid", "artificial_stress=true,false", "--grid", "kernel_correction=false,true", *common],
+                   check=True)
+    subprocess.run([a.sphfsi, "sweep", "plate-under-load", "--out", total_out, *grid_dx,
+                    "--set", "solid_formulation=total_lagrangian", *common], check=True)
+    rows = {}
+    for key, folder in (("updated", a.out), ("total", total_out)):
+        with open(os.path.join(folder, "summary.csv")) as f:
+            rows[key] = list(csv.DictReader(f))
     peak_fem = fem_peak()
 
     def peak(n, stress, correction):
-        for r in rows:
-            if (abs(float(r["dx"]) - H / n) < 1e-12 and r["artificial_stress"] == stress
-                    and r["kernel_correction"] == correction and r["status"] == "completed" and r["tip_uy_peak_m"]):
+        for r in rows["updated" if stress else "total"]:
+            if (abs(float(r["dx"]) - H / n) < 1e-12 and (stress is None or (r["artificial_stress"] == stress
+                    and r["kernel_correction"] == correction)) and r["status"] == "completed" and r["tip_uy_peak_m"]):
                 return float(r["tip_uy_peak_m"])
         return None
 

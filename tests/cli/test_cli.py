@@ -82,6 +82,14 @@ class BadInput(unittest.TestCase):
                 args = [a for kv in sets for a in ("--set", kv)]
                 self.assert_input_error(run("run", "oscillating-plate", *args, *self.out()), *words)
 
+    def test_solid_formulation_choices(self):
+        self.assert_input_error(run("run", "oscillating-plate", "--set", "solid_formulation=total_lagrangian",
+                                    "--set", "kernel_correction=true", *self.out()), "kernel_correction")
+        self.assert_input_error(run("run", "elastic-gate", "--set", "solid_formulation=total_lagrangian", *self.out()),
+                                "total_lagrangian", "fluid")
+        self.assert_input_error(run("run", "oscillating-plate", "--set", "solid_formulation=eulerian", *self.out()),
+                                "solid_formulation")
+
     def test_gate_flow_is_2d_only(self):
         self.assert_input_error(run("run", "gate-flow", "--set", "dim=3", *self.out()), "2D only")
 
