@@ -9,8 +9,9 @@
   gate-paper                        elastic gate at the paper's set-up, full 0.4 s
 
 Each benchmark runs with pc; the plate also with BS3 at CFL 1 (the integrator study's cheapest
-ERK setting, docs/integrators.md); the gates with the single-rate pc at the paper's dt and the
-multi-rate pc (the default, and at the fluid's CFL step). Printed and
+ERK setting, docs/integrators.md) and with the total-Lagrangian solid; the gates with the
+single-rate pc at the paper's dt and the multi-rate pc (the default, and at the fluid's CFL
+step). Printed and
 written (benchmarks/results.csv, or --out) per run: particles, steps, wall time, particle-steps
 per second (moving particles x steps / wall time), ns per particle-neighbour interaction (time in
 the right-hand side / (RHS evaluations x listed pairs); multi-rate runs count their slow
@@ -54,6 +55,8 @@ BENCHMARKS = {
         ("pc", "oscillating-plate", ["dx=0.002", "dt=1e-5", *UNIT]),
         # BS3 at CFL 1, inside its stable range at alpha 0.1 (docs/integrators.md).
         ("bs3", "oscillating-plate", ["dx=0.002", "integrator=" + BS3, "dt=auto", "cfl=1.0", *UNIT]),
+        # The total-Lagrangian solid (not the paper's method): fixed pairs, no artificial stress.
+        ("pc-total-lagrangian", "oscillating-plate", ["dx=0.002", "dt=1e-5", "solid_formulation=total_lagrangian", *UNIT]),
     ],
     "gate-sphinxsys": [
         ("pc", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=1", "dt=3e-6"]),
