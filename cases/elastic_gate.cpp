@@ -76,9 +76,9 @@ Scene<2> build(const Parameters& p) {
 
   setup_fluid(s, p, depth);
   setup_solid(s, p);
-  // Validated for solids alone: coupled to the water, the paper's gate left the updated-
-  // Lagrangian run after 7 ms and opened 8 times as far by 10 ms (docs/validation.md; the
-  // cause is not traced), so it is refused rather than run.
+  // Validated for solids alone: coupled to the water, the paper's gate grew particle-scale
+  // zigzag (zero-energy modes) at its free end within 8 ms and diverged (docs/validation.md),
+  // so it is refused rather than run.
   if (s.has(Term::total_lagrangian))
     throw InputError("solid_formulation = total_lagrangian is not supported with a fluid yet (validated for solids alone)");
   const Real h_factor = p.get_real("h_factor");
