@@ -49,6 +49,20 @@ Evaluated evaluate(const Scene<2>& s, SphRhs<2>& rhs, const Mat<2>& S0) {
   return e;
 }
 
+/// The rates with the body moved from its initial positions X to x = B X, moving with v = A x,
+/// under a uniform stress S0.
+Evaluated evaluate_deformed(const Scene<2>& s, SphRhs<2>& rhs, const Mat<2>& B, const Mat<2>& A, const Mat<2>& S0) {
+  Evaluated e{std::vector<Real>(rhs.size()), std::vector<Real>(rhs.size())};
+  rhs.initial_state(e.y.data());
+  for (Index i = 0; i < s.n_moving; ++i) {
+    rhs.layout().position(e.y.data(), i) = B * s.particles.position[i];
+    rhs.layout().velocity(e.y.data(), i) = A * B * s.particles.position[i];
+    pack_symmetric<2>(S0, rhs.layout().stress(e.y.data(), i));
+  }
+  rhs.rhs(0.0, e.y.data(), e.ydot.data());
+  return e;
+}
+
 bool interior(const Vec<2>& x) { return (x.array() > 4 * DX).all() && (x.array() < 8 * DX).all(); }
 
 }  // namespace
@@ -150,13 +164,7 @@ TEST_CASE("total Lagrangian: an affine deformation has its exact deformation gra
   for (auto& x : s.particles.position) x += 0.1 * DX * Vec<2>(u(gen), u(gen));
   s.terms.insert(Term::total_lagrangian);
   SphRhs<2> rhs(s);
-  std::vector<Real> y(rhs.size()), ydot(rhs.size());
-  rhs.initial_state(y.data());
-  for (Index i = 0; i < s.n_moving; ++i) {
-    rhs.layout().position(y.data(), i) = B * s.particles.position[i];
-    rhs.layout().velocity(y.data(), i) = A * B * s.particles.position[i];
-  }
-  rhs.rhs(0.0, y.data(), ydot.data());
+  const std::vector<Real> ydot = evaluate_deformed(s, rhs, B, A, Mat<2>::Zero()).ydot;
   const Mat<2> D = 0.5 * (A + A.transpose());
   const Mat<2> hooke = (K - 2.0 * G / 3.0) * D.trace() * Mat<2>::Identity() + 2.0 * G * D;
   for (Index i = 0; i < s.n_moving; ++i) {
@@ -177,13 +185,7 @@ TEST_CASE("total Lagrangian: a uniformly stressed body deformed affinely has no 
   Scene<2> s = solid_block(Mat<2>::Zero(), S0, false);
   s.terms.insert(Term::total_lagrangian);
   SphRhs<2> rhs(s);
-  std::vector<Real> y(rhs.size()), ydot(rhs.size());
-  rhs.initial_state(y.data());
-  for (Index i = 0; i < s.n_moving; ++i) {
-    rhs.layout().position(y.data(), i) = B * s.particles.position[i];
-    pack_symmetric<2>(S0, rhs.layout().stress(y.data(), i));
-  }
-  rhs.rhs(0.0, y.data(), ydot.data());
+  const std::vector<Real> ydot = evaluate_deformed(s, rhs, B, Mat<2>::Zero(), S0).ydot;
   const double scale = S0.norm() / (RHO * DX);  // the acceleration one layer of traction gives
   double face = 0.0;
   for (Index i = 0; i < s.n_moving; ++i) {
