@@ -11,7 +11,8 @@ void declare_solid_parameters(Parameters& p, double rho, double bulk, double she
   p.real("shear_modulus", shear, "Pa", "solid shear modulus G (Eq. 6)", C::any);
   p.real_or_auto("youngs_modulus", std::nullopt, "Pa", "Young's modulus E; with poisson_ratio replaces bulk_modulus and shear_modulus", C::any);
   p.real_or_auto("poisson_ratio", std::nullopt, "", "Poisson's ratio, in (-1, 0.5); with youngs_modulus", C::any);
-  p.boolean("artificial_stress", true, "Gray's artificial stress against the tensile instability (Eq. 29-36)");
+  p.boolean("artificial_stress", true,
+            "Gray's artificial stress against the tensile instability (Eq. 29-36); the total-Lagrangian solid has none");
   p.real("artificial_stress_e", 0.3, "", "artificial stress factor e", C::non_negative);
   p.real("artificial_stress_n", 4.0, "", "artificial stress exponent n", C::positive);
   p.boolean("kernel_correction", false,
