@@ -1,5 +1,6 @@
 // Hypoelastic solid terms: objectivity, Hooke's law, the artificial stress, momentum, Eq. 28.
 #include <catch2/catch.hpp>
+#include <optional>
 #include <random>
 
 #include "rhs/artificial_stress.hpp"
@@ -13,9 +14,9 @@ namespace {
 
 constexpr double G = 7.15e5, K = 3.25e6, RHO = 1000.0, DX = 0.01;
 
-/// A block of solid particles (cell centres of spacing DX), velocity v = A x (+ optional spin),
-/// stress S0 everywhere; no clamp, no walls, the solid terms only.
-Scene<2> solid_block(const Mat<2>& A, const Mat<2>& S0, bool with_terms) {
+/// A block of solid particles (cell centres of spacing DX), velocity v = A x; no clamp, no walls,
+/// the solid terms only (the stress is set in the state: evaluate()).
+Scene<2> solid_block(const Mat<2>& A, bool with_terms) {
   Scene<2> s;
   s.case_name = "test";
   s.bodies = {"solid"};
@@ -33,7 +34,6 @@ Scene<2> solid_block(const Mat<2>& A, const Mat<2>& S0, bool with_terms) {
   s.solid_begin = 0;
   s.domain_min = Vec<2>::Constant(-DX);
   s.domain_max = Vec<2>::Constant(13 * DX);
-  (void)S0;
   return s;
 }
 
@@ -41,22 +41,20 @@ struct Evaluated {
   std::vector<Real> y, ydot;
 };
 
-Evaluated evaluate(const Scene<2>& s, SphRhs<2>& rhs, const Mat<2>& S0) {
-  Evaluated e{std::vector<Real>(rhs.size()), std::vector<Real>(rhs.size())};
-  rhs.initial_state(e.y.data());
-  for (Index i = 0; i < s.n_moving; ++i) pack_symmetric<2>(S0, rhs.layout().stress(e.y.data(), i));
-  rhs.rhs(0.0, e.y.data(), e.ydot.data());
-  return e;
-}
+/// The body moved from its initial positions X to x = B X, moving with v = A x.
+struct AffineMotion {
+  Mat<2> B, A;
+};
 
-/// The rates with the body moved from its initial positions X to x = B X, moving with v = A x,
-/// under a uniform stress S0.
-Evaluated evaluate_deformed(const Scene<2>& s, SphRhs<2>& rhs, const Mat<2>& B, const Mat<2>& A, const Mat<2>& S0) {
+/// The rates under a uniform stress S0, at the initial state or, with `motion`, deformed.
+Evaluated evaluate(const Scene<2>& s, SphRhs<2>& rhs, const Mat<2>& S0, const std::optional<AffineMotion>& motion = {}) {
   Evaluated e{std::vector<Real>(rhs.size()), std::vector<Real>(rhs.size())};
   rhs.initial_state(e.y.data());
   for (Index i = 0; i < s.n_moving; ++i) {
-    rhs.layout().position(e.y.data(), i) = B * s.particles.position[i];
-    rhs.layout().velocity(e.y.data(), i) = A * B * s.particles.position[i];
+    if (motion) {
+      rhs.layout().position(e.y.data(), i) = motion->B * s.particles.position[i];
+      rhs.layout().velocity(e.y.data(), i) = motion->A * motion->B * s.particles.position[i];
+    }
     pack_symmetric<2>(S0, rhs.layout().stress(e.y.data(), i));
   }
   rhs.rhs(0.0, e.y.data(), e.ydot.data());
@@ -74,7 +72,7 @@ TEST_CASE("a rigid rotation gives zero strain rate and zero Jaumann stress rate"
   const Mat<2> W = 0.5 * (A - A.transpose());
   Mat<2> S0;
   S0 << 2e3, 5e2, 5e2, -1e3;
-  const Scene<2> s = solid_block(A, S0, false);
+  const Scene<2> s = solid_block(A, false);
   SphRhs<2> rhs_unstressed(s), rhs_stressed(s);
   const auto e0 = evaluate(s, rhs_unstressed, Mat<2>::Zero());
   const auto e1 = evaluate(s, rhs_stressed, S0);
@@ -101,7 +99,7 @@ TEST_CASE("a uniform small compression gives Hooke's stress rate", "[solid]") {
   const double rate = 0.01;  // 1 % per second in x
   Mat<2> A;
   A << -rate, 0.0, 0.0, 0.0;
-  const Scene<2> s = solid_block(A, Mat<2>::Zero(), false);
+  const Scene<2> s = solid_block(A, false);
   SphRhs<2> rhs(s);
   const auto e = evaluate(s, rhs, Mat<2>::Zero());
   // Plane strain Hooke, rate form: dsigma/dt = lambda tr(D) I + 2 G D, lambda = K - 2G/3,
@@ -127,7 +125,7 @@ TEST_CASE("with the kernel correction a linear field has its exact strain rate a
   A << -0.01, 0.004, 0.002, 0.006;
   std::mt19937 gen(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Scene<2> s = solid_block(A, Mat<2>::Zero(), false);
+  Scene<2> s = solid_block(A, false);
   for (auto& x : s.particles.position) x += 0.1 * DX * Vec<2>(u(gen), u(gen));
   for (Index i = 0; i < s.particles.size(); ++i) s.particles.velocity[i] = A * s.particles.position[i];
   // Two scenes: a right-hand side keeps a reference to its scene.
@@ -160,11 +158,11 @@ TEST_CASE("total Lagrangian: an affine deformation has its exact deformation gra
   B << 1.02, 0.05, -0.03, 0.97;
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Scene<2> s = solid_block(A, Mat<2>::Zero(), false);
+  Scene<2> s = solid_block(A, false);
   for (auto& x : s.particles.position) x += 0.1 * DX * Vec<2>(u(gen), u(gen));
   s.terms.insert(Term::total_lagrangian);
   SphRhs<2> rhs(s);
-  const std::vector<Real> ydot = evaluate_deformed(s, rhs, B, A, Mat<2>::Zero()).ydot;
+  const std::vector<Real> ydot = evaluate(s, rhs, Mat<2>::Zero(), AffineMotion{B, A}).ydot;
   const Mat<2> D = 0.5 * (A + A.transpose());
   const Mat<2> hooke = (K - 2.0 * G / 3.0) * D.trace() * Mat<2>::Identity() + 2.0 * G * D;
   for (Index i = 0; i < s.n_moving; ++i) {
@@ -182,10 +180,10 @@ TEST_CASE("total Lagrangian: a uniformly stressed body deformed affinely has no 
   Mat<2> B, S0;
   B << 1.03, 0.04, 0.0, 0.98;
   S0 << 3e3, 1e3, 1e3, -2e3;
-  Scene<2> s = solid_block(Mat<2>::Zero(), S0, false);
+  Scene<2> s = solid_block(Mat<2>::Zero(), false);
   s.terms.insert(Term::total_lagrangian);
   SphRhs<2> rhs(s);
-  const std::vector<Real> ydot = evaluate_deformed(s, rhs, B, Mat<2>::Zero(), S0).ydot;
+  const std::vector<Real> ydot = evaluate(s, rhs, S0, AffineMotion{B, Mat<2>::Zero()}).ydot;
   const double scale = S0.norm() / (RHO * DX);  // the acceleration one layer of traction gives
   double face = 0.0;
   for (Index i = 0; i < s.n_moving; ++i) {
@@ -248,7 +246,7 @@ TEST_CASE("the 2D artificial stress (closed form) agrees with the principal-axes
 TEST_CASE("solid pair forces conserve linear momentum", "[solid]") {
   std::mt19937 gen(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Scene<2> s = solid_block(Mat<2>::Zero(), Mat<2>::Zero(), true);
+  Scene<2> s = solid_block(Mat<2>::Zero(), true);
   const int variant = GENERATE(0, 1, 2);  // the paper's sums, kernel-corrected, total Lagrangian
   if (variant == 1) s.terms.insert(Term::kernel_correction);
   if (variant == 2) {
