@@ -39,6 +39,9 @@ endif()
 
 # The solver library: everything but main(); the executable and the tests link it.
 add_library(sphfsi_lib STATIC
+  # The two longest units first, so the build overlaps them with the rest.
+  rhs/sph_rhs_2d.cpp
+  rhs/sph_rhs_3d.cpp
   src/scene/parameters.cpp
   src/io/hdf5_frames.cpp
   src/io/checkpoint.cpp

@@ -86,65 +86,9 @@ template <int D> struct StoreDensityRate {
 
 template <int D> class SphRhs final : public OdeSystem {
  public:
-  explicit SphRhs(const Scene<D>& scene)
-      : scene_(scene),
-        layout_{scene.n_moving, scene.particles.size(), scene.solid_begin},
-        neighbors_(scene.domain_min, scene.domain_max, 2.0 * scene.options.smoothing_length,
-                   scene.options.neighbor_skin),
-        smoothing_length_(std::size_t(scene.particles.size()), scene.options.smoothing_length),
-        eos_{scene.fluid.rest_density, scene.fluid.sound_speed},
-        solid_eos_{scene.solid.rest_density, scene.has_solid() ? scene.solid.sound_speed() : 0.0},
-        free_surface_{scene.options.free_surface_threshold * scene.fluid.rest_density} {
-    const auto& P = scene.particles;
-    const Index n = P.size();
-    if (!(scene.solid_begin >= 0 && scene.solid_begin <= scene.clamp_begin && scene.clamp_begin <= scene.n_moving &&
-          scene.n_moving <= n))
-      throw std::logic_error("scene particle ranges are inconsistent");
-    for (Index i = 0; i < n; ++i)  // the passes pick neighbours of a kind by index range
-      if (P.kind[i] != (i < scene.solid_begin ? Kind::fluid : i < scene.n_moving ? Kind::solid : Kind::wall))
-        throw std::logic_error("particles must be stored by kind: fluid, then solid, then walls");
-    if (scene.has_solid() && !(scene.solid.rest_density > 0.0))
-      throw std::logic_error("scene has solid particles but no solid material (set solid_begin = n_moving for fluid only)");
-    if (scene.variable_spacing()) {
-      if (P.smoothing_length.size() != std::size_t(n)) throw std::logic_error("one smoothing length per particle");
-      smoothing_length_ = P.smoothing_length;
-      neighbors_.use_pair_cutoffs(smoothing_length_);
-    }
-    min_smoothing_length_ = *std::min_element(smoothing_length_.begin(), smoothing_length_.end());
-    if (*std::max_element(smoothing_length_.begin(), smoothing_length_.end()) > scene.options.smoothing_length)
-      throw std::logic_error("SphOptions::smoothing_length must be the largest smoothing length");
-    normal_.assign(std::size_t(n), Vec<D>::Zero());
-    on_interface_.assign(std::size_t(n), 0);
-    for (const auto& chain : scene.interface_chains)
-      for (Index i : chain) {
-        if (i < scene.solid_begin || i >= scene.n_moving) throw std::logic_error("interface particles must be solid");
-        on_interface_[i] = 1;
-      }
-    position_ = P.position;
-    velocity_.assign(std::size_t(n), Vec<D>::Zero());
-    pressure_.assign(std::size_t(n), 0.0);
-    volume_.assign(std::size_t(n), 0.0);
-    p_over_rho2_.assign(std::size_t(n), 0.0);
-    deviatoric_.assign(std::size_t(n), Mat<D>::Zero());
-    stress_over_rho2_.assign(std::size_t(n), Mat<D>::Zero());
-    artificial_stress_.assign(std::size_t(n), Mat<D>::Zero());
-    if (scene.has(Term::kernel_correction)) kernel_correction_.assign(std::size_t(n), Mat<D>::Identity());
-    strain_term_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
-    spin_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
-    fields_ = {position_.data(),         velocity_.data(),          nullptr,
-               pressure_.data(),         P.mass.data(),             smoothing_length_.data(),
-               P.kind.data(),            volume_.data(),            p_over_rho2_.data(),
-               deviatoric_.data(),       stress_over_rho2_.data(),  artificial_stress_.data(),
-               normal_.data(),           kernel_correction_.empty() ? nullptr : kernel_correction_.data()};
-    target_.solid_begin = layout_.solid_begin;
-    target_.strain_term = strain_term_.data();
-    target_.spin = spin_.data();
-    limits_.cfl = scene.options.cfl;
-    if (scene.options.kernel == KernelKind::wendland_c2)
-      choose_smoothing<WendlandC2<D>>();
-    else
-      choose_smoothing<CubicSpline<D>>();
-  }
+  // Defined after the class and compiled once per dimension (sph_rhs_2d.cpp, sph_rhs_3d.cpp):
+  // building the passes instantiates every combination of terms, minutes of compile time.
+  explicit SphRhs(const Scene<D>& scene);
 
   std::size_t size() const override { return layout_.size(); }
   const StateLayout<D>& layout() const { return layout_; }
@@ -519,5 +463,69 @@ template <int D> class SphRhs final : public OdeSystem {
   long evaluations_ = 0;
   double seconds_ = 0.0;
 };
+
+template <int D>
+SphRhs<D>::SphRhs(const Scene<D>& scene)
+    : scene_(scene),
+      layout_{scene.n_moving, scene.particles.size(), scene.solid_begin},
+      neighbors_(scene.domain_min, scene.domain_max, 2.0 * scene.options.smoothing_length,
+                 scene.options.neighbor_skin),
+      smoothing_length_(std::size_t(scene.particles.size()), scene.options.smoothing_length),
+      eos_{scene.fluid.rest_density, scene.fluid.sound_speed},
+      solid_eos_{scene.solid.rest_density, scene.has_solid() ? scene.solid.sound_speed() : 0.0},
+      free_surface_{scene.options.free_surface_threshold * scene.fluid.rest_density} {
+  const auto& P = scene.particles;
+  const Index n = P.size();
+  if (!(scene.solid_begin >= 0 && scene.solid_begin <= scene.clamp_begin && scene.clamp_begin <= scene.n_moving &&
+        scene.n_moving <= n))
+    throw std::logic_error("scene particle ranges are inconsistent");
+  for (Index i = 0; i < n; ++i)  // the passes pick neighbours of a kind by index range
+    if (P.kind[i] != (i < scene.solid_begin ? Kind::fluid : i < scene.n_moving ? Kind::solid : Kind::wall))
+      throw std::logic_error("particles must be stored by kind: fluid, then solid, then walls");
+  if (scene.has_solid() && !(scene.solid.rest_density > 0.0))
+    throw std::logic_error("scene has solid particles but no solid material (set solid_begin = n_moving for fluid only)");
+  if (scene.variable_spacing()) {
+    if (P.smoothing_length.size() != std::size_t(n)) throw std::logic_error("one smoothing length per particle");
+    smoothing_length_ = P.smoothing_length;
+    neighbors_.use_pair_cutoffs(smoothing_length_);
+  }
+  min_smoothing_length_ = *std::min_element(smoothing_length_.begin(), smoothing_length_.end());
+  if (*std::max_element(smoothing_length_.begin(), smoothing_length_.end()) > scene.options.smoothing_length)
+    throw std::logic_error("SphOptions::smoothing_length must be the largest smoothing length");
+  normal_.assign(std::size_t(n), Vec<D>::Zero());
+  on_interface_.assign(std::size_t(n), 0);
+  for (const auto& chain : scene.interface_chains)
+    for (Index i : chain) {
+      if (i < scene.solid_begin || i >= scene.n_moving) throw std::logic_error("interface particles must be solid");
+      on_interface_[i] = 1;
+    }
+  position_ = P.position;
+  velocity_.assign(std::size_t(n), Vec<D>::Zero());
+  pressure_.assign(std::size_t(n), 0.0);
+  volume_.assign(std::size_t(n), 0.0);
+  p_over_rho2_.assign(std::size_t(n), 0.0);
+  deviatoric_.assign(std::size_t(n), Mat<D>::Zero());
+  stress_over_rho2_.assign(std::size_t(n), Mat<D>::Zero());
+  artificial_stress_.assign(std::size_t(n), Mat<D>::Zero());
+  if (scene.has(Term::kernel_correction)) kernel_correction_.assign(std::size_t(n), Mat<D>::Identity());
+  strain_term_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
+  spin_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
+  fields_ = {position_.data(),         velocity_.data(),          nullptr,
+             pressure_.data(),         P.mass.data(),             smoothing_length_.data(),
+             P.kind.data(),            volume_.data(),            p_over_rho2_.data(),
+             deviatoric_.data(),       stress_over_rho2_.data(),  artificial_stress_.data(),
+             normal_.data(),           kernel_correction_.empty() ? nullptr : kernel_correction_.data()};
+  target_.solid_begin = layout_.solid_begin;
+  target_.strain_term = strain_term_.data();
+  target_.spin = spin_.data();
+  limits_.cfl = scene.options.cfl;
+  if (scene.options.kernel == KernelKind::wendland_c2)
+    choose_smoothing<WendlandC2<D>>();
+  else
+    choose_smoothing<CubicSpline<D>>();
+}
+
+extern template class SphRhs<2>;
+extern template class SphRhs<3>;
 
 }  // namespace sphfsi
