@@ -3,6 +3,10 @@
 
   dam-break-2d-{10k,40k,160k,640k}  2D dam break, pc, 200 fixed steps of dt = 0.2 h / c0
   dam-break-3d-200k                 3D dam break, pc, 100 fixed steps
+  dam-break-run-5k                  the default dam break as users run it (dx = 2 mm, 5000
+                                    particles, 0.3 s at the CFL step, frames and probes): the
+                                    cost per pair of a flow that has mixed, which the 200 steps
+                                    from the lattice above understate (docs/performance.md)
   plate                             oscillating plate, dx = 2 mm, pc at dt = 1e-5, 1.0 s
   gate-sphinxsys                    elastic gate at SPHinXsys' set-up (fluid 2.5 mm, solid
                                     1.25 mm, c0 = 23.4 m/s), full 0.4 s
@@ -51,6 +55,7 @@ BENCHMARKS = {
     "dam-break-2d-160k": [("pc", *dam_break(2, 0.1 / 283, 200))],
     "dam-break-2d-640k": [("pc", *dam_break(2, 0.1 / 566, 200))],
     "dam-break-3d-200k": [("pc", *dam_break(3, 0.1 / 36, 100, ["tank_width=0.1", "tank_length=0.3"]))],
+    "dam-break-run-5k": [("pc", "dam-break", [])],
     "plate": [
         ("pc", "oscillating-plate", ["dx=0.002", "dt=1e-5", *UNIT]),
         # BS3 at CFL 1, inside its stable range at alpha 0.1 (docs/integrators.md).
