@@ -7,6 +7,8 @@
 // Pairs of two fixed particles (wall-wall) are left out: nothing acts between them.
 // With variable spacing a pair is listed within its own support h_i + h_j (+ skin), not the
 // largest one, so the fine particles do not carry the coarse ones' neighbour counts.
+#include <omp.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -43,20 +45,30 @@ template <int D> class NeighborList {
         if (h ? d2 < sq(h[i] + h[j] + skin_) : d2 < rc2) emit(j);
       });
     };
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      Index count = 0;
-      for_each_pair(i, [&](Index) { ++count; });
-      start_[i + 1] = count;
-    }
-    for (Index i = 0; i < n; ++i) start_[i + 1] += start_[i];
-    neighbors_.resize(std::size_t(start_[n]));
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      Index* out = neighbors_.data() + start_[i];
-      Index k = 0;
-      for_each_pair(i, [&](Index j) { out[k++] = j; });
-      std::sort(out, out + k);
+    // One distance test per candidate pair: each thread lists its static block of particles into
+    // its own buffer, then copies the block into place (the blocks are in thread order).
+    thread_lists_.resize(std::size_t(omp_get_max_threads()));
+#pragma omp parallel
+    {
+      // Moved out and back so each thread's vector header is its own (no false sharing).
+      std::vector<Index> mine = std::move(thread_lists_[std::size_t(omp_get_thread_num())]);
+      mine.clear();
+      Index block_begin = -1;
+#pragma omp for schedule(static)
+      for (Index i = 0; i < n; ++i) {
+        if (block_begin < 0) block_begin = i;
+        const std::size_t first = mine.size();
+        for_each_pair(i, [&](Index j) { mine.push_back(j); });
+        std::sort(mine.begin() + std::ptrdiff_t(first), mine.end());
+        start_[i + 1] = Index(mine.size() - first);
+      }
+#pragma omp single
+      {
+        for (Index i = 0; i < n; ++i) start_[i + 1] += start_[i];
+        neighbors_.resize(std::size_t(start_[n]));
+      }
+      if (block_begin >= 0) std::copy(mine.begin(), mine.end(), neighbors_.begin() + start_[block_begin]);
+      thread_lists_[std::size_t(omp_get_thread_num())] = std::move(mine);
     }
     built_at_.assign(r.begin(), r.begin() + n_moving);
     ++builds_;
@@ -86,6 +98,7 @@ template <int D> class NeighborList {
   Real cutoff_, skin_;
   const std::vector<Real>* smoothing_length_ = nullptr;
   std::vector<Index> start_, neighbors_;
+  std::vector<std::vector<Index>> thread_lists_;  // build()'s per-thread scratch, kept for the next build
   std::vector<Vec<D>> built_at_;
   long builds_ = 0;
 };
