@@ -45,8 +45,9 @@ template <int D> class NeighborList {
         if (h ? d2 < sq(h[i] + h[j] + skin_) : d2 < rc2) emit(j);
       });
     };
-    // One distance test per candidate pair: each thread lists its static block of particles into
-    // its own buffer, then copies the block into place (the blocks are in thread order).
+    // One distance test per candidate pair: each thread lists its particles into its own buffer,
+    // then copies it into place. A static schedule gives each thread one contiguous block, so
+    // its buffer is that block's lists in order and starts at start_[block_begin].
     thread_lists_.resize(std::size_t(omp_get_max_threads()));
 #pragma omp parallel
     {

@@ -1,5 +1,6 @@
 // Neighbour search against brute force, 2D and 3D, and the Verlet list's validity with a skin.
 #include <catch2/catch.hpp>
+#include <omp.h>
 #include <random>
 #include <set>
 
@@ -71,6 +72,26 @@ template <int D> void neighbor_test(unsigned seed) {
 
 TEST_CASE("neighbour list matches brute force in 2D", "[neighbors]") { neighbor_test<2>(7); }
 TEST_CASE("neighbour list matches brute force in 3D", "[neighbors]") { neighbor_test<3>(11); }
+
+TEST_CASE("the neighbour list does not depend on the thread count", "[neighbors]") {
+  // ctest runs the unit tests on one thread; the build's per-thread blocks are checked here.
+  const auto r = random_points<2>(3000, 1.0, 13);
+  const Index n_moving = 2000;
+  auto listed = [&](int threads) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    NeighborList<2> list(Vec<2>::Zero(), Vec<2>::Ones(), 0.05, 0.01);
+    list.build(r, n_moving);
+    omp_set_num_threads(before);
+    check_against_brute_force(list, r, n_moving, 0.06, 0.06);
+    std::vector<std::vector<Index>> lists;
+    for (Index i = 0; i < Index(r.size()); ++i) lists.emplace_back(list.begin(i), list.end(i));
+    return lists;
+  };
+  const auto one = listed(1);
+  CHECK(listed(2) == one);
+  CHECK(listed(3) == one);
+}
 
 TEST_CASE("a particle outside the domain is reported", "[neighbors]") {
   std::vector<Vec<2>> r = {Vec<2>(0.5, 0.5), Vec<2>(1.5, 0.5)};
