@@ -36,7 +36,6 @@ void declare_common_parameters(Parameters& p) {
   p.real("xsph_epsilon", 0.5, "", "XSPH coefficient (Eq. 41); 0 switches XSPH off", C::non_negative);
   p.real("free_surface_threshold", 0.93, "", "fluid with rho < threshold rho0 gets P = 0", C::unit_interval);
   p.real("skin", 0.1, "", "Verlet skin of the neighbour list, as a fraction of the support 2h", C::non_negative);
-  p.boolean("sort_by_cell", true, "keep the fluid's working copies in cell order, re-sorted at each neighbour-list build (speed only: results are bit-identical either way)");
   p.text("initial_pressure", "hydrostatic", "initial fluid pressure", {"hydrostatic", "zero"});
 }
 
@@ -49,7 +48,6 @@ template <int D> void setup_sph(Scene<D>& s, const Parameters& p) {
   s.options.xsph_epsilon = p.get_real("xsph_epsilon");
   s.options.free_surface_threshold = p.get_real("free_surface_threshold");
   s.options.neighbor_skin = p.get_real("skin") * 2.0 * s.options.smoothing_length;
-  s.options.sort_by_cell = p.get_bool("sort_by_cell");
   s.options.cfl = p.get_real("cfl");
   s.gravity = Vec<D>::Zero();
   s.gravity[up_axis<D>] = -p.get_real("gravity");

@@ -59,10 +59,9 @@ template <int D> struct NeighborGeom {
 };
 
 /// Which neighbours a pass sums over: those with index in [begin, end). Particles are stored
-/// by kind (fluid, solid, walls) and each neighbour list is sorted by index (or by state index,
-/// a permutation within each kind), so a range is a kind and its neighbours are one stretch of
-/// the list, found by bisection: a pass over the solid's own neighbours never touches the fluid
-/// ones.
+/// by kind (fluid, solid, walls) and each neighbour list is sorted by index, so a range is a
+/// kind and its neighbours are one stretch of the list, found by bisection: a pass over the
+/// solid's own neighbours never touches the fluid ones.
 struct NeighborRange {
   Index begin = 0;
   Index end = std::numeric_limits<Index>::max();

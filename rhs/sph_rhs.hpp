@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
-#include <numeric>
 #include <optional>
 #include <vector>
 
@@ -38,11 +37,8 @@
 
 namespace sphfsi {
 
-/// Where a pass writes its rates in this evaluation (set before each sweep). The passes sweep
-/// SphRhs's working copies, whose fluid is stored in cell order: particle i's rates go to the
-/// state's particle state_index[i].
+/// Where a pass writes its rates in this evaluation (set before each sweep).
 template <int D> struct RateTarget {
-  const Index* state_index = nullptr;  // n_total
   Real* drdt = nullptr;    // D * n_moving
   Real* dvdt = nullptr;    // D * n_moving
   Real* drhodt = nullptr;  // n_total
@@ -56,14 +52,12 @@ template <int D> struct RateTarget {
 template <int D> struct StoreMovingRates {
   const RateTarget<D>* target;
   void operator()(Index i, const ParticleFields<D>& f, const RateAccumulator<D>& acc) const {
-    const Index s = target->state_index[i];
-    StateLayout<D>::vec(target->drdt, s) = f.v[i] + acc.xsph_shift;
-    StateLayout<D>::vec(target->dvdt, s) = acc.dvdt;
-    target->drhodt[s] = acc.drhodt;
+    StateLayout<D>::vec(target->drdt, i) = f.v[i] + acc.xsph_shift;
+    StateLayout<D>::vec(target->dvdt, i) = acc.dvdt;
+    target->drhodt[i] = acc.drhodt;
   }
 };
-/// Stores the rates of a solid particle: those of a moving particle plus dS/dt. (The solid and
-/// the walls keep the state's order: i is their state index.)
+/// Stores the rates of a solid particle: those of a moving particle plus dS/dt.
 template <int D> struct StoreSolidRates {
   const RateTarget<D>* target;
   void operator()(Index i, const ParticleFields<D>& f, const RateAccumulator<D>& acc) const {
@@ -86,7 +80,7 @@ template <int D> struct AddSolidCouplingRates {
 template <int D> struct StoreDensityRate {
   const RateTarget<D>* target;
   void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const {
-    target->drhodt[target->state_index[i]] = acc.drhodt;
+    target->drhodt[i] = acc.drhodt;
   }
 };
 
@@ -111,18 +105,13 @@ template <int D> class SphRhs final : public OdeSystem {
       std::fill(layout_.stress(y, i), layout_.stress(y, i) + sym_components<D>, 0.0);
   }
 
-  /// Fills positions, velocities and pressures of all particles from y, in the state's order
-  /// (probes and frames read them through the accessors below).
-  void unpack(const Real* y) {
-    unpack(y, 0, layout_.n_total);
-    to_state_order(position_, state_position_);
-    to_state_order(velocity_, state_velocity_);
-    to_state_order(pressure_, state_pressure_);
-  }
+  /// Fills positions, velocities and pressures of all particles from y (probes and frames read
+  /// them through the accessors below).
+  void unpack(const Real* y) { unpack(y, 0, layout_.n_total); }
   const std::vector<Mat<D>>& deviatoric_stresses() const { return deviatoric_; }
-  const std::vector<Vec<D>>& positions() const { return state_position_; }
-  const std::vector<Vec<D>>& velocities() const { return state_velocity_; }
-  const std::vector<Real>& pressures() const { return state_pressure_; }
+  const std::vector<Vec<D>>& positions() const { return position_; }
+  const std::vector<Vec<D>>& velocities() const { return velocity_; }
+  const std::vector<Real>& pressures() const { return pressure_; }
   const std::vector<Vec<D>>& normals() const { return normal_; }
 
   void rhs(Real, const Real* y, Real* ydot) override {
@@ -204,8 +193,8 @@ template <int D> class SphRhs final : public OdeSystem {
 
   void finish_stage(Real, Real* y) override {
     if (!summation_pass_) return;
-    unpack(y, 0, layout_.n_total);
-    update_neighbors();
+    unpack(y);
+    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
     target_.drhodt = y + layout_.density_offset();
     summation_pass_->run(neighbors_, fields_);
   }
@@ -225,8 +214,8 @@ template <int D> class SphRhs final : public OdeSystem {
     if (fast_part)
       unpack(y, layout_.solid_begin, layout_.n_moving);
     else
-      unpack(y, 0, layout_.n_total);
-    update_neighbors();
+      unpack(y);
+    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
     target_.drdt = ydot + layout_.position_offset();
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
@@ -339,48 +328,6 @@ template <int D> class SphRhs final : public OdeSystem {
     }
   }
 
-  /// Rebuilds the neighbour list once particles have moved too far, first storing the working
-  /// copies of the fluid in cell order: a pair gathers seven fields of its neighbour, which then
-  /// lie close to those of the previous particle's neighbours (the large dam breaks 1.25x
-  /// faster than in the lattice's order; shuffled storage costs 2.5x per pair; docs/performance.md).
-  /// The list sorts each particle's neighbours by state index, so every sum runs in the order it
-  /// would unsorted and the results are bit-identical (and independent of when lists are built).
-  void update_neighbors() {
-    const Index M = layout_.n_moving;
-    if (!neighbors_.needs_rebuild(position_, M)) return;
-    if (scene_.options.sort_by_cell) store_fluid_in_cell_order();
-    neighbors_.build(position_, M);
-    check_clumping();
-  }
-  void store_fluid_in_cell_order() {
-    const Index F = layout_.solid_begin;
-    new_order_.clear();
-    for (Index i : neighbors_.cell_order(position_))
-      if (i < F) new_order_.push_back(i);
-    permute_fluid(state_index_);
-    permute_fluid(position_);
-    permute_fluid(velocity_);
-    permute_fluid(density_);
-    permute_fluid(pressure_);
-    permute_fluid(volume_);
-    permute_fluid(p_over_rho2_);
-    permute_fluid(mass_);
-    permute_fluid(smoothing_length_);
-    permute_fluid(inverse_smoothing_length_);
-    permute_fluid(kernel_normalisation_);
-  }
-  /// v[k] = v_old[new_order_[k]] over the fluid (no-op for fields a scene does not have).
-  template <class T> void permute_fluid(std::vector<T>& v) const {
-    if (v.empty()) return;
-    thread_local std::vector<T> old;  // reused: no allocation once grown
-    old.assign(v.begin(), v.begin() + std::ptrdiff_t(new_order_.size()));
-    for (std::size_t k = 0; k < new_order_.size(); ++k) v[k] = old[std::size_t(new_order_[k])];
-  }
-  template <class T> void to_state_order(const std::vector<T>& v, std::vector<T>& out) const {
-    out.resize(v.size());
-    for (std::size_t k = 0; k < v.size(); ++k) out[std::size_t(state_index_[k])] = v[k];
-  }
-
   /// The kernel correction at the current positions, and sigma_i C_i / rho_i^2 in place of
   /// sigma_i / rho_i^2, so SolidStressForce sums m_j (sigma_i C_i / rho_i^2 + sigma_j C_j / rho_j^2)
   /// gradW_ij: the corrected gradient, still equal and opposite for each pair.
@@ -404,21 +351,18 @@ template <int D> class SphRhs final : public OdeSystem {
     }
   }
 
-  /// The working copies of particles [begin, end) from y (the fast part reads the solid alone).
+  /// unpack() of particles [begin, end) only (the fast part reads the solid alone).
   void unpack(const Real* y, Index begin, Index end) {
     const Index F = layout_.solid_begin, M = layout_.n_moving;
-    const Index* s = state_index_.data();
 #pragma omp parallel for schedule(static)
     for (Index i = begin; i < std::min(end, M); ++i) {
-      position_[i] = layout_.position(y, s[i]);
-      velocity_[i] = layout_.velocity(y, s[i]);
+      position_[i] = layout_.position(y, i);
+      velocity_[i] = layout_.velocity(y, i);
     }
-    const Real* y_rho = y + layout_.density_offset();
-    Real* rho = density_.data();
-#pragma omp parallel for schedule(static)
-    for (Index i = begin; i < end; ++i) rho[i] = y_rho[s[i]];
+    fields_.rho = y + layout_.density_offset();
+    const Real* rho = fields_.rho;
     compute_pressure(rho, begin, end);
-    const Real* m = mass_.data();
+    const Real* m = scene_.particles.mass.data();
 #pragma omp parallel for schedule(static)
     for (Index i = begin; i < end; ++i) {
       volume_[i] = m[i] / rho[i];
@@ -505,14 +449,8 @@ template <int D> class SphRhs final : public OdeSystem {
   EquationOfState eos_, solid_eos_;
   FreeSurface free_surface_;
   StepLimits limits_;
-  // Working copies of the particles, the passes' fields (ParticleFields): the fluid in the
-  // order of the cells at the last list build (update_neighbors), the solid and walls in the
-  // state's. state_index_[i] is particle i's index in the state and the scene.
-  std::vector<Index> state_index_, new_order_;
   std::vector<Vec<D>> position_, velocity_;
-  std::vector<Real> density_, mass_, pressure_, volume_, p_over_rho2_;
-  std::vector<Vec<D>> state_position_, state_velocity_;  // unpack(y)'s, in the state's order
-  std::vector<Real> state_pressure_;
+  std::vector<Real> pressure_, volume_, p_over_rho2_;
   std::vector<Mat<D>> deviatoric_, stress_over_rho2_, artificial_stress_;
   std::vector<Mat<D>> strain_term_, spin_;  // per solid particle, from the last evaluation
   std::vector<Mat<D>> kernel_correction_;   // C_i (kernel_correction.hpp); empty unless the option is on
@@ -561,13 +499,8 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
       if (i < scene.solid_begin || i >= scene.n_moving) throw std::logic_error("interface particles must be solid");
       on_interface_[i] = 1;
     }
-  state_index_.resize(std::size_t(n));
-  std::iota(state_index_.begin(), state_index_.end(), Index(0));
-  neighbors_.use_ids(state_index_);
   position_ = P.position;
   velocity_.assign(std::size_t(n), Vec<D>::Zero());
-  density_ = P.density;
-  mass_ = P.mass;
   pressure_.assign(std::size_t(n), 0.0);
   volume_.assign(std::size_t(n), 0.0);
   p_over_rho2_.assign(std::size_t(n), 0.0);
@@ -577,12 +510,11 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
   if (scene.has(Term::kernel_correction)) kernel_correction_.assign(std::size_t(n), Mat<D>::Identity());
   strain_term_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
   spin_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
-  fields_ = {position_.data(),         velocity_.data(),          density_.data(),
-             pressure_.data(),         mass_.data(),              smoothing_length_.data(),
+  fields_ = {position_.data(),         velocity_.data(),          nullptr,
+             pressure_.data(),         P.mass.data(),             smoothing_length_.data(),
              P.kind.data(),            volume_.data(),            p_over_rho2_.data(),
              deviatoric_.data(),       stress_over_rho2_.data(),  artificial_stress_.data(),
              normal_.data(),           kernel_correction_.empty() ? nullptr : kernel_correction_.data()};
-  target_.state_index = state_index_.data();
   target_.solid_begin = layout_.solid_begin;
   target_.strain_term = strain_term_.data();
   target_.spin = spin_.data();

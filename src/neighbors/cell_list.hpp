@@ -22,9 +22,8 @@ template <int D> class CellList {
   }
 
   /// Bins positions r[0..n). Throws DivergenceError if a particle is outside the domain
-  /// (NaN included: comparisons with NaN are false), naming it id[i] when ids are given (the
-  /// number its user knows it by, where storage is in another order).
-  void bin(const std::vector<Vec<D>>& r, const Index* id = nullptr) {
+  /// (NaN included: comparisons with NaN are false).
+  void bin(const std::vector<Vec<D>>& r) {
     const Index n = Index(r.size());
     cell_of_.resize(n);
     Index bad = -1;
@@ -43,7 +42,7 @@ template <int D> class CellList {
     }
     if (bad >= 0) {
       std::ostringstream msg;
-      msg << "particle " << (id ? id[bad] : bad) << " left the domain (at " << r[bad].transpose() << ")";
+      msg << "particle " << bad << " left the domain (at " << r[bad].transpose() << ")";
       throw DivergenceError(msg.str());
     }
     cell_start_.assign(std::size_t(n_cells_) + 1, 0);
@@ -53,9 +52,6 @@ template <int D> class CellList {
     std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (Index i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = i;
   }
-
-  /// The particles of the last bin() in cell order (cell by cell, by index within a cell).
-  const std::vector<Index>& cell_order() const { return sorted_; }
 
   /// Calls visit(j) for every particle j in the 3^D cells around the cell of point x.
   template <class Visit> void for_each_near(const Vec<D>& x, Visit&& visit) const {

@@ -2,9 +2,8 @@
 // Verlet neighbour list with a skin. Built from a cell list with radius cutoff + skin; stays
 // valid while no moving particle has moved more than skin/2 since the build, so it holds every
 // pair within the cutoff for any trial state an integrator evaluates in between.
-// Each particle's neighbours are sorted by index (or by id, see use_ids): the sums over a list
-// are then the same whenever the list was rebuilt (pairs beyond the cutoff are skipped by the
-// pair loop).
+// Each particle's neighbours are sorted by index: the sums over a list are then the same
+// whenever the list was rebuilt (pairs beyond the cutoff are skipped by the pair loop).
 // Pairs of two fixed particles (wall-wall) are left out: nothing acts between them.
 // With variable spacing a pair is listed within its own support h_i + h_j (+ skin), not the
 // largest one, so the fine particles do not carry the coarse ones' neighbour counts.
@@ -26,12 +25,6 @@ template <int D> class NeighborList {
   /// to the constructor must be at least twice the largest h). The vector must outlive the list.
   void use_pair_cutoffs(const std::vector<Real>& smoothing_length) { smoothing_length_ = &smoothing_length; }
 
-  /// Particle i is known to its user as id[i] (a permutation that keeps each kind's index range):
-  /// neighbours are then sorted by id, so the sums run in the same order however the particles
-  /// are stored, and errors name ids. The vector must outlive the list; it may change between
-  /// builds.
-  void use_ids(const std::vector<Index>& id) { id_ = &id; }
-
   /// Rebuilds the list when needed; returns true if it did. Particles [0, n_moving) move.
   bool update(const std::vector<Vec<D>>& r, Index n_moving) {
     if (!needs_rebuild(r, n_moving)) return false;
@@ -39,29 +32,9 @@ template <int D> class NeighborList {
     return true;
   }
 
-  /// Whether a moving particle has moved more than skin/2 since the last build (or none was made).
-  bool needs_rebuild(const std::vector<Vec<D>>& r, Index n_moving) const {
-    if (builds_ == 0 || Index(built_at_.size()) != n_moving || start_.size() != r.size() + 1)
-      return true;
-    const Real limit2 = sq(0.5 * skin_);
-    bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved)
-    for (Index i = 0; i < n_moving; ++i)
-      // A NaN displacement also forces a rebuild, whose domain check then reports it.
-      if (!((r[i] - built_at_[i]).squaredNorm() <= limit2)) moved = true;
-    return moved;
-  }
-
-  /// The particles at r in the order of the list's cells (see CellList::cell_order).
-  const std::vector<Index>& cell_order(const std::vector<Vec<D>>& r) {
-    cells_.bin(r, ids());
-    return cells_.cell_order();
-  }
-
   void build(const std::vector<Vec<D>>& r, Index n_moving) {
     const Index n = Index(r.size());
-    cells_.bin(r, ids());
-    const Index* id = ids();
+    cells_.bin(r);
     const Real rc2 = sq(cutoff_ + skin_);
     const Real* h = smoothing_length_ ? smoothing_length_->data() : nullptr;
     start_.assign(std::size_t(n) + 1, 0);
@@ -87,10 +60,7 @@ template <int D> class NeighborList {
         if (block_begin < 0) block_begin = i;
         const std::size_t first = mine.size();
         for_each_pair(i, [&](Index j) { mine.push_back(j); });
-        if (id)
-          std::sort(mine.begin() + std::ptrdiff_t(first), mine.end(), [id](Index a, Index b) { return id[a] < id[b]; });
-        else
-          std::sort(mine.begin() + std::ptrdiff_t(first), mine.end());
+        std::sort(mine.begin() + std::ptrdiff_t(first), mine.end());
         start_[i + 1] = Index(mine.size() - first);
       }
 #pragma omp single
@@ -113,12 +83,21 @@ template <int D> class NeighborList {
   long builds() const { return builds_; }
 
  private:
-  const Index* ids() const { return id_ ? id_->data() : nullptr; }
+  bool needs_rebuild(const std::vector<Vec<D>>& r, Index n_moving) const {
+    if (builds_ == 0 || Index(built_at_.size()) != n_moving || start_.size() != r.size() + 1)
+      return true;
+    const Real limit2 = sq(0.5 * skin_);
+    bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved)
+    for (Index i = 0; i < n_moving; ++i)
+      // A NaN displacement also forces a rebuild, whose domain check then reports it.
+      if (!((r[i] - built_at_[i]).squaredNorm() <= limit2)) moved = true;
+    return moved;
+  }
 
   CellList<D> cells_;
   Real cutoff_, skin_;
   const std::vector<Real>* smoothing_length_ = nullptr;
-  const std::vector<Index>* id_ = nullptr;
   std::vector<Index> start_, neighbors_;
   std::vector<std::vector<Index>> thread_lists_;  // build()'s per-thread scratch, kept for the next build
   std::vector<Vec<D>> built_at_;

@@ -92,7 +92,6 @@ struct SphOptions {
   Real xsph_epsilon = 0.5;              // Eq. 41
   Real free_surface_threshold = 0.93;   // rho < threshold * rho0  =>  P = 0
   Real neighbor_skin = 0.0;             // Verlet skin [m]
-  bool sort_by_cell = true;             // the fluid's working copies in cell order (speed only)
   Real cfl = 0.2;                       // C_cfl of the step limits (§5a)
 };
 

@@ -1,8 +1,6 @@
 // Neighbour search against brute force, 2D and 3D, and the Verlet list's validity with a skin.
 #include <catch2/catch.hpp>
 #include <omp.h>
-#include <algorithm>
-#include <numeric>
 #include <random>
 #include <set>
 
@@ -101,37 +99,4 @@ TEST_CASE("a particle outside the domain is reported", "[neighbors]") {
   REQUIRE_THROWS_AS(list.update(r, 2), DivergenceError);
   r[1] = Vec<2>(std::nan(""), 0.5);
   REQUIRE_THROWS_AS(list.update(r, 2), DivergenceError);
-}
-
-TEST_CASE("with ids, the same pairs are listed, sorted by id, and a particle outside is named by id", "[neighbors]") {
-  const auto r = random_points<2>(1500, 1.0, 17);
-  const Index n = Index(r.size()), n_moving = 1000;
-  // A permutation that keeps the moving and fixed ranges, as SphRhs's cell order keeps kinds.
-  std::vector<Index> id(static_cast<std::size_t>(n));
-  std::iota(id.begin(), id.end(), Index(0));
-  std::mt19937 gen(19);
-  std::shuffle(id.begin(), id.begin() + n_moving, gen);
-  std::shuffle(id.begin() + n_moving, id.end(), gen);
-  NeighborList<2> plain(Vec<2>::Zero(), Vec<2>::Ones(), 0.05, 0.01), by_id = plain;
-  by_id.use_ids(id);
-  plain.build(r, n_moving);
-  by_id.build(r, n_moving);
-  for (Index i = 0; i < n; ++i) {
-    REQUIRE(std::set<Index>(by_id.begin(i), by_id.end(i)) == std::set<Index>(plain.begin(i), plain.end(i)));
-    REQUIRE(std::is_sorted(by_id.begin(i), by_id.end(i), [&](Index a, Index b) { return id[a] < id[b]; }));
-  }
-
-  // The cell order: every particle once, cell by cell (rows of cells of size 0.06), by index within a cell.
-  const auto order = by_id.cell_order(r);
-  REQUIRE(std::set<Index>(order.begin(), order.end()).size() == std::size_t(n));
-  const double inv_cell = 1.0 / 0.06;  // as the cell list computes it
-  auto cell = [&](Index i) { return std::pair(int(r[i][1] * inv_cell), int(r[i][0] * inv_cell)); };
-  for (std::size_t k = 1; k < order.size(); ++k) {
-    REQUIRE(cell(order[k - 1]) <= cell(order[k]));
-    if (cell(order[k - 1]) == cell(order[k])) REQUIRE(order[k - 1] < order[k]);
-  }
-
-  auto outside = r;
-  outside[5] = Vec<2>(1.5, 0.5);
-  REQUIRE_THROWS_WITH(by_id.build(outside, n_moving), Catch::Contains("particle " + std::to_string(id[5]) + " left"));
 }

@@ -1,6 +1,5 @@
 // SPH operators on lattices and random clouds: linear fields, invariants, the EOS.
 #include <catch2/catch.hpp>
-#include <numeric>
 #include <random>
 
 #include "rhs/pair_loop.hpp"
@@ -172,41 +171,6 @@ TEST_CASE("a uniform translation leaves the density unchanged", "[sph]") {
     CHECK(rhs.layout().density(ydot.data(), i) == Approx(0.0).margin(1e-9));
     // XSPH leaves a uniform velocity alone.
     CHECK((rhs.layout().position(ydot.data(), i) - Vec<2>(0.3, -0.2)).norm() < 1e-14);
-  }
-}
-
-TEST_CASE("the fluid's working copies stored in cell order change no rate or field by a bit, over list rebuilds", "[sph]") {
-  for (const bool variable_h : {false, true}) {
-    INFO("variable smoothing lengths: " << variable_h);
-    Scene<2> s = random_fluid_scene<2>(7, true, variable_h);
-    // Stored in random order, so cell order is far from the state's.
-    auto& P = s.particles;
-    std::vector<std::size_t> order(std::size_t(P.size()));
-    std::iota(order.begin(), order.end(), std::size_t(0));
-    std::shuffle(order.begin(), order.end(), std::mt19937(11));
-    auto shuffle = [&](auto& field) {
-      if (field.empty()) return;
-      const auto old = field;
-      for (std::size_t k = 0; k < order.size(); ++k) field[k] = old[order[k]];
-    };
-    shuffle(P.position), shuffle(P.velocity), shuffle(P.density), shuffle(P.smoothing_length);
-    Scene<2> unsorted = s;
-    unsorted.options.sort_by_cell = false;
-    SphRhs<2> sorted_rhs(s), unsorted_rhs(unsorted);
-    std::vector<Real> y(sorted_rhs.size()), rate(y.size()), unsorted_rate(y.size());
-    sorted_rhs.initial_state(y.data());
-    for (int step = 0; step < 30; ++step) {
-      sorted_rhs.rhs(0.0, y.data(), rate.data());
-      unsorted_rhs.rhs(0.0, y.data(), unsorted_rate.data());
-      REQUIRE(rate == unsorted_rate);
-      for (std::size_t k = 0; k < y.size(); ++k) y[k] += 2e-4 * rate[k];
-    }
-    CHECK(sorted_rhs.neighbor_builds() >= 3);  // the order was redone, not only set once
-    sorted_rhs.unpack(y.data());
-    unsorted_rhs.unpack(y.data());
-    CHECK(sorted_rhs.positions() == unsorted_rhs.positions());
-    CHECK(sorted_rhs.velocities() == unsorted_rhs.velocities());
-    CHECK(sorted_rhs.pressures() == unsorted_rhs.pressures());
   }
 }
 
