@@ -82,6 +82,11 @@ target_include_directories(sphfsi_lib PRIVATE ${HDF5_C_INCLUDE_DIRS})
 add_executable(sphfsi src/app/main.cpp)
 target_link_libraries(sphfsi PRIVATE sphfsi_lib CLI11::CLI11)
 
+# The pair loop's cost in ordered and disordered states (docs/performance.md); built with the rest
+# so it keeps compiling.
+add_executable(pair_cost benchmarks/pair_cost.cpp)
+target_link_libraries(pair_cost PRIVATE sphfsi_lib CLI11::CLI11)
+
 if(SPHFSI_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
