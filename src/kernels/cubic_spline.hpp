@@ -2,6 +2,7 @@
 // Cubic-spline kernel, METHOD.md Eq. 12 (Monaghan & Lattanzio 1985), support 2h.
 //   W = sigma (1 - 1.5 R^2 + 0.75 R^3)   0 <= R < 1
 //     = sigma/4 (2 - R)^3                1 <= R < 2,   R = r/h
+#include <cmath>
 #include <numbers>
 
 #include "src/kernels/radial_kernel.hpp"
@@ -19,16 +20,14 @@ template <int D> struct CubicSpline : RadialKernel<CubicSpline<D>> {
   }
   /// The kernel's shape w(R) and dw/dR, without the normalisation.
   static void shape(Real R, Real& w, Real& dw_dR) {
-    if (R < 1.0) {
-      w = 1.0 - 1.5 * R * R + 0.75 * R * R * R;
-      dw_dR = -3.0 * R + 2.25 * R * R;
-    } else if (R < 2.0) {
-      const Real q = 2.0 - R;
-      w = 0.25 * q * q * q;
-      dw_dR = -0.75 * q * q;
-    } else {
-      w = dw_dR = 0.0;
-    }
+    // Both pieces as one expression, 0.25 (2-R)+^3 - (1-R)+^3, without branches: in a flow that
+    // has mixed, which piece a pair falls in is random and a branch mispredicts (1.2-1.4x per
+    // pair with the viscosity's, docs/performance.md). max(x, 0) is written (x + |x|) / 2 (exact)
+    // because GCC turns std::max here back into a branch.
+    const Real a2 = 2.0 - R, a1 = 1.0 - R;
+    const Real q2 = 0.5 * (a2 + std::abs(a2)), q1 = 0.5 * (a1 + std::abs(a1));
+    w = 0.25 * q2 * q2 * q2 - q1 * q1 * q1;
+    dw_dR = -0.75 * q2 * q2 + 3.0 * q1 * q1;
   }
 };
 
