@@ -8,6 +8,8 @@
 // prints, per state: listed pairs, ns per listed pair and right-hand-side evaluation, and
 // million pair evaluations per second, on the OpenMP threads it is given.
 #include <CLI/CLI.hpp>
+#include <omp.h>
+
 #include <chrono>
 #include <cstdio>
 #include <numeric>
@@ -70,8 +72,8 @@ template <int D> void run(int per_side, int evaluations) {
                           {"random velocities 0.1 m/s", 0.0, 0.1, false},
                           {"jittered and random velocities", 0.2, 0.1, false},
                           {"both, storage shuffled", 0.2, 0.1, true}};
-  std::printf("%dD, %d particles, %d threads, %d evaluations per state\n", D, int(std::pow(per_side, D)),
-              omp_get_max_threads(), evaluations);
+  std::printf("%dD, %d particles, %d threads, %d evaluations per state\n", D,
+              int(fluid_block<D>(per_side, states[0]).particles.size()), omp_get_max_threads(), evaluations);
   std::printf("%-32s %10s %12s %14s\n", "state", "pairs", "ns/pair", "M pairs/s");
   for (const State& state : states) {
     const Scene<D> scene = fluid_block<D>(per_side, state);
