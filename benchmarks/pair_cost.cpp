@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
   CLI::App app{"ns per neighbour pair of the fluid's right-hand side, ordered against disordered states"};
   int dim = 2, per_side = 0, evaluations = 30;
   app.add_option("--dim", dim, "2 or 3")->check(CLI::IsMember({2, 3}));
-  app.add_option("--per-side", per_side, "particles along each side (default 200 in 2D, 34 in 3D: about 40 000)")
+  app.add_option("--per-side", per_side, "lattice cells along each side, N + 1 particles (default 200 in 2D, 34 in 3D: about 40 000 particles)")
       ->check(CLI::Range(4, 4000));
   app.add_option("--evaluations", evaluations, "timed right-hand-side evaluations per state")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
