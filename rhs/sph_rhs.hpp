@@ -37,14 +37,6 @@
 
 namespace sphfsi {
 
-/// The smallest smoothing length of a pair with a fluid particle in it (the pair mean of
-/// PairMeanSmoothing): the multi-rate slow part's pairs. Fluid particles come first.
-template <int D> Real slow_pair_smoothing_length(const Scene<D>& scene, const std::vector<Real>& h) {
-  if (scene.solid_begin == 0) return *std::min_element(h.begin(), h.end());
-  const Real fluid = *std::min_element(h.begin(), h.begin() + scene.solid_begin);
-  return 0.5 * (fluid + *std::min_element(h.begin(), h.end()));
-}
-
 /// Where a pass writes its rates in this evaluation (set before each sweep).
 template <int D> struct RateTarget {
   Real* drdt = nullptr;    // D * n_moving
@@ -155,12 +147,9 @@ template <int D> class SphRhs final : public OdeSystem {
     if (solid_coupling_pass_) solid_coupling_pass_->run(neighbors_, fields_);
     end_evaluation(ydot, start);
   }
-  /// The slow part's limit: the fluid's sound speed in place of the solid's waves, over the
-  /// slow part's pairs (fluid and walls among themselves and with the solid), not the solid's
-  /// own, whose waves the sub-steps resolve.
+  /// The slow part's limit: the fluid's sound speed in place of the solid's waves.
   Real max_slow_step(Real t, const Real* y) override {
-    if (!scene_.has_fluid()) return max_step(t, y, signal_speed());
-    return max_step(t, y, scene_.fluid.sound_speed, slow_smoothing_length_);
+    return max_step(t, y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed());
   }
 
   Real max_stable_step(Real t, const Real* y) override { return max_step(t, y, signal_speed()); }
@@ -243,15 +232,13 @@ template <int D> class SphRhs final : public OdeSystem {
   }
 
   /// The explicit limits (METHOD §5a) for waves of speed c, from the rates of the last evaluation.
-  Real max_step(Real t, const Real* y, Real c) const { return max_step(t, y, c, min_smoothing_length_); }
-  /// The same for pairs of smoothing length h and longer.
-  Real max_step(Real, const Real* y, Real c, Real h) const {
+  Real max_step(Real, const Real* y, Real c) const {
     Real v_max = 0.0;
     const Index M = layout_.n_moving;
 #pragma omp parallel for schedule(static) reduction(max : v_max)
     for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
     const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
-    return limits_.max_step(h, c, v_max, a_max_, nu);
+    return limits_.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
   }
 
   template <class Kernel> void choose_smoothing() {
@@ -456,7 +443,6 @@ template <int D> class SphRhs final : public OdeSystem {
   std::vector<Real> smoothing_length_;  // per particle
   std::vector<Real> inverse_smoothing_length_, kernel_normalisation_;  // variable spacing only
   Real min_smoothing_length_ = 0.0;
-  Real slow_smoothing_length_ = 0.0;  // the smallest pair smoothing length of the multi-rate slow part
   std::size_t first_pairs_ = 0;  // neighbour pairs of the first list this run built
   std::vector<Vec<D>> normal_;          // interface normals (zero elsewhere)
   std::vector<char> on_interface_;
@@ -504,7 +490,6 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
     neighbors_.use_pair_cutoffs(smoothing_length_);
   }
   min_smoothing_length_ = *std::min_element(smoothing_length_.begin(), smoothing_length_.end());
-  slow_smoothing_length_ = slow_pair_smoothing_length(scene, smoothing_length_);
   if (*std::max_element(smoothing_length_.begin(), smoothing_length_.end()) > scene.options.smoothing_length)
     throw std::logic_error("SphOptions::smoothing_length must be the largest smoothing length");
   normal_.assign(std::size_t(n), Vec<D>::Zero());

@@ -1,7 +1,6 @@
 // Fluid-solid coupling: the barrier force (Eq. 37-38), interface normals (Eq. 39-40 and the
 // colour gradient), and momentum conservation of the coupled right-hand side.
 #include <catch2/catch.hpp>
-#include <algorithm>
 #include <random>
 
 #include "cases/common.hpp"
@@ -191,23 +190,6 @@ TEST_CASE("particles that clump stop the run with a divergence error", "[rhs]") 
     message = e.what();
   }
   CHECK_THAT(message, Catch::Contains("particles clumped"));
-}
-
-TEST_CASE("multi-rate step limits: the fluid's sound speed over the slow part's pairs, the solid's waves over its own", "[fsi]") {
-  for (bool variable_h : {false, true}) {
-    Scene<2> s = fluid_beside_solid(5, true, variable_h);
-    for (auto& v : s.particles.velocity) v.setZero();  // at rest and unstressed: only the CFL limit acts
-    for (Index i = 0; i < s.solid_begin; ++i) s.particles.density[i] = s.fluid.rest_density;
-    SphRhs<2> rhs(s);
-    std::vector<Real> y(rhs.size()), ydot(rhs.size());
-    rhs.initial_state(y.data());
-    rhs.rhs(0.0, y.data(), ydot.data());
-    REQUIRE(std::all_of(ydot.begin(), ydot.end(), [](Real r) { return r == 0.0; }));
-    // Fluid h = H, solid 0.8 H: the slow part's shortest pairs are fluid-solid, h_ij = 0.9 H.
-    const Real h_solid = variable_h ? 0.8 * H : H, h_slow = variable_h ? 0.9 * H : H;
-    CHECK(rhs.max_slow_step(0.0, y.data()) == Approx(s.options.cfl * h_slow / s.fluid.sound_speed).epsilon(1e-14));
-    CHECK(rhs.max_stable_step(0.0, y.data()) == Approx(s.options.cfl * h_solid / s.solid.wave_speed()).epsilon(1e-14));
-  }
 }
 
 TEST_CASE("multi-rate split: slow + fast parts add up to the whole right-hand side", "[fsi]") {
