@@ -5,6 +5,8 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
+#include "integrators/threaded_nvector.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -129,6 +131,7 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
   const auto n = sunindextype(system.size());
   if (SUNContext_Create(nullptr, &m.context) != 0) throw std::runtime_error("SUNContext_Create failed");
   m.y = N_VMake_Serial(n, y, m.context);  // wraps the caller's buffer, no copy
+  use_threaded_operations(m.y);            // before ERKStepCreate clones it
   m.mem = ERKStepCreate(&Impl::rhs, t0, m.y, m.context);
   if (!m.mem) throw std::runtime_error("ERKStepCreate failed");
   m.check(ERKStepSetErrHandlerFn(m.mem, &Impl::error_handler, &m), "SetErrHandlerFn");
@@ -147,6 +150,7 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
     m.check(ERKStepSetFixedStep(m.mem, settings_.fixed_step), "SetFixedStep");
   } else {
     m.atol = N_VNew_Serial(n, m.context);
+    use_threaded_operations(m.atol);
     system.component_scales(N_VGetArrayPointer(m.atol));
     N_VScale(settings_.atol, m.atol, m.atol);
     m.check(ERKStepSVtolerances(m.mem, settings_.rtol, m.atol), "SVtolerances");

@@ -1,9 +1,17 @@
 // Integrators reach their order of accuracy on an ODE with a known solution.
 #include <catch2/catch.hpp>
+#include <nvector/nvector_serial.h>
+#include <omp.h>
+#include <sundials/sundials_context.h>
+
 #include <cmath>
+#include <limits>
+#include <random>
+#include <utility>
 
 #include "integrators/arkode_erk.hpp"
 #include "integrators/integrator.hpp"
+#include "integrators/threaded_nvector.hpp"
 
 using namespace sphfsi;
 
@@ -136,4 +144,70 @@ TEST_CASE("unknown integrators and tables are input errors", "[integrator]") {
   CHECK_THROWS_AS(make_integrator(s), InputError);
   s.spec = "erk:ARKODE_NO_SUCH_TABLE";
   CHECK_THROWS_AS(make_integrator(s), InputError);
+}
+
+TEST_CASE("threaded vector operations: as the serial ones compute them, whatever the thread count", "[integrator]") {
+  // Lengths below and above the parallel threshold, and not a multiple of the sum's blocks.
+  for (sunindextype n : {sunindextype(7), sunindextype(100003)}) {
+    INFO("length " << n);
+    SUNContext context = nullptr;
+    REQUIRE(SUNContext_Create(nullptr, &context) == 0);
+    std::mt19937 gen{static_cast<unsigned>(n)};
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    N_Vector serial[3], threaded[3];
+    for (int v = 0; v < 3; ++v) {
+      serial[v] = N_VNew_Serial(n, context);
+      for (sunindextype k = 0; k < n; ++k) NV_Ith_S(serial[v], k) = u(gen);
+      threaded[v] = N_VClone(serial[v]);
+      use_threaded_operations(threaded[v]);
+      N_VScale(1.0, serial[v], threaded[v]);  // the same numbers
+    }
+    N_Vector out_s = N_VClone(serial[0]), out_t = N_VClone(threaded[0]);  // the clone keeps the operations
+    auto same = [&] {
+      for (sunindextype k = 0; k < n; ++k)
+        if (NV_Ith_S(out_s, k) != NV_Ith_S(out_t, k)) return false;
+      return true;
+    };
+    // Each of linear_sum's cases (the serial code factors a (x +- y) out where a = +-b).
+    for (auto [a, b] : {std::pair{1.0, 1.0}, {1.0, -1.0}, {-1.0, 1.0}, {-1.0, -1.0}, {0.3, 1.0}, {1.0, 0.3},
+                        {-1.0, 0.3}, {0.3, -1.0}, {0.3, 0.3}, {0.3, -0.3}, {0.3, 0.7}}) {
+      N_VLinearSum(a, serial[0], b, serial[1], out_s);
+      N_VLinearSum(a, threaded[0], b, threaded[1], out_t);
+      CHECK(same());
+    }
+    // In place (z = y, the axpy cases).
+    N_VScale(1.0, serial[1], out_s), N_VScale(1.0, threaded[1], out_t);
+    N_VLinearSum(0.3, serial[0], 1.0, out_s, out_s), N_VLinearSum(0.3, threaded[0], 1.0, out_t, out_t);
+    CHECK(same());
+    N_VScale(-0.7, serial[0], out_s), N_VScale(-0.7, threaded[0], out_t);
+    CHECK(same());
+    N_VProd(serial[0], serial[1], out_s), N_VProd(threaded[0], threaded[1], out_t);
+    CHECK(same());
+    N_VDiv(serial[0], serial[1], out_s), N_VDiv(threaded[0], threaded[1], out_t);
+    CHECK(same());
+    N_VAbs(serial[0], out_s), N_VAbs(threaded[0], out_t);
+    CHECK(same());
+    N_VInv(serial[0], out_s), N_VInv(threaded[0], out_t);
+    CHECK(same());
+    N_VAddConst(serial[0], 0.25, out_s), N_VAddConst(threaded[0], 0.25, out_t);
+    CHECK(same());
+    N_VConst(0.125, out_s), N_VConst(0.125, out_t);
+    CHECK(same());
+    // Order-free reductions are exact; the weighted norm is summed in another order, so it
+    // agrees within the serial sum's own rounding bound, n eps of the (positive) sum.
+    CHECK(N_VMaxNorm(threaded[0]) == N_VMaxNorm(serial[0]));
+    CHECK(N_VMin(threaded[0]) == N_VMin(serial[0]));
+    const double bound = double(n) * std::numeric_limits<double>::epsilon();
+    const double norm = N_VWrmsNorm(threaded[0], threaded[1]);
+    CHECK(norm == Approx(N_VWrmsNorm(serial[0], serial[1])).epsilon(bound));
+    CHECK(N_VWSqrSumLocal(threaded[0], threaded[1]) == Approx(N_VWSqrSumLocal(serial[0], serial[1])).epsilon(bound));
+    const int before = omp_get_max_threads();
+    for (int threads : {1, 2, 3}) {
+      omp_set_num_threads(threads);
+      CHECK(N_VWrmsNorm(threaded[0], threaded[1]) == norm);
+    }
+    omp_set_num_threads(before);
+    for (N_Vector v : {serial[0], serial[1], serial[2], threaded[0], threaded[1], threaded[2], out_s, out_t}) N_VDestroy(v);
+    SUNContext_Free(&context);
+  }
 }

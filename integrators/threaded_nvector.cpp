@@ -1,0 +1,133 @@
+#include "integrators/threaded_nvector.hpp"
+
+#include <nvector/nvector_serial.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace sphfsi {
+namespace {
+
+using Length = sunindextype;
+
+// Shorter vectors stay on one thread: starting the team costs about as much as a few thousand
+// additions. Either way every component and every block sum is the same.
+constexpr Length parallel_from = 8192;
+// The sums of the norms: each block of this many components in order, then the blocks in order.
+constexpr Length block = 4096;
+
+realtype* data(N_Vector v) { return NV_DATA_S(v); }
+Length length(N_Vector v) { return NV_LENGTH_S(v); }
+
+/// z[k] = f(k) for every component.
+template <class F> void each(N_Vector z, F f) {
+  const Length n = length(z);
+  realtype* zd = data(z);
+#pragma omp parallel for schedule(static) if (n >= parallel_from)
+  for (Length k = 0; k < n; ++k) zd[k] = f(k);
+}
+
+/// The sum of term(k) over the components, in fixed blocks.
+template <class F> realtype blocked_sum(Length n, F term) {
+  const Length blocks = (n + block - 1) / block;
+  thread_local std::vector<realtype> partial;  // grows once, then reused
+  partial.resize(std::size_t(blocks));
+  realtype* p = partial.data();
+#pragma omp parallel for schedule(static) if (n >= parallel_from)
+  for (Length b = 0; b < blocks; ++b) {
+    realtype s = 0.0;
+    for (Length k = b * block; k < std::min(n, (b + 1) * block); ++k) s += term(k);
+    p[b] = s;
+  }
+  realtype sum = 0.0;
+  for (Length b = 0; b < blocks; ++b) sum += p[b];
+  return sum;
+}
+
+/// An order-free reduction (max or min) over the components.
+template <class F> realtype largest(Length n, F value) {
+  realtype m = -INFINITY;
+#pragma omp parallel for schedule(static) reduction(max : m) if (n >= parallel_from)
+  for (Length k = 0; k < n; ++k) m = std::max(m, value(k));
+  return m;
+}
+
+void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+  const realtype *xd = data(x), *yd = data(y);
+  // As the serial code rounds: a (x + y) and a (x - y) where it factors them out; every other
+  // case it computes as a x + b y (its special cases differ only by exact products with +-1).
+  if (a == b)
+    each(z, [=](Length k) { return a * (xd[k] + yd[k]); });
+  else if (a == -b && a != 1.0 && a != -1.0)
+    each(z, [=](Length k) { return a * (xd[k] - yd[k]); });
+  else
+    each(z, [=](Length k) { return a * xd[k] + b * yd[k]; });
+}
+
+void constant(realtype c, N_Vector z) {
+  each(z, [=](Length) { return c; });
+}
+void product(N_Vector x, N_Vector y, N_Vector z) {
+  const realtype *xd = data(x), *yd = data(y);
+  each(z, [=](Length k) { return xd[k] * yd[k]; });
+}
+void quotient(N_Vector x, N_Vector y, N_Vector z) {
+  const realtype *xd = data(x), *yd = data(y);
+  each(z, [=](Length k) { return xd[k] / yd[k]; });
+}
+void scale(realtype c, N_Vector x, N_Vector z) {
+  const realtype* xd = data(x);
+  each(z, [=](Length k) { return c * xd[k]; });
+}
+void absolute(N_Vector x, N_Vector z) {
+  const realtype* xd = data(x);
+  each(z, [=](Length k) { return std::abs(xd[k]); });
+}
+void inverse(N_Vector x, N_Vector z) {
+  const realtype* xd = data(x);
+  each(z, [=](Length k) { return 1.0 / xd[k]; });
+}
+void add_constant(N_Vector x, realtype b, N_Vector z) {
+  const realtype* xd = data(x);
+  each(z, [=](Length k) { return xd[k] + b; });
+}
+
+realtype weighted_square_sum(N_Vector x, N_Vector w) {
+  const realtype *xd = data(x), *wd = data(w);
+  return blocked_sum(length(x), [=](Length k) {
+    const realtype p = xd[k] * wd[k];
+    return p * p;
+  });
+}
+realtype weighted_rms_norm(N_Vector x, N_Vector w) { return std::sqrt(weighted_square_sum(x, w) / realtype(length(x))); }
+realtype max_norm(N_Vector x) {
+  const realtype* xd = data(x);
+  return std::max(0.0, largest(length(x), [=](Length k) { return std::abs(xd[k]); }));
+}
+realtype minimum(N_Vector x) {
+  const realtype* xd = data(x);
+  return -largest(length(x), [=](Length k) { return -xd[k]; });
+}
+
+}  // namespace
+
+void use_threaded_operations(N_Vector v) {
+  N_Vector_Ops ops = v->ops;
+  ops->nvlinearsum = linear_sum;
+  ops->nvconst = constant;
+  ops->nvprod = product;
+  ops->nvdiv = quotient;
+  ops->nvscale = scale;
+  ops->nvabs = absolute;
+  ops->nvinv = inverse;
+  ops->nvaddconst = add_constant;
+  ops->nvwrmsnorm = weighted_rms_norm;
+  ops->nvwsqrsumlocal = weighted_square_sum;
+  ops->nvmaxnorm = max_norm;
+  ops->nvmaxnormlocal = max_norm;
+  ops->nvmin = minimum;
+  ops->nvminlocal = minimum;
+}
+
+}  // namespace sphfsi
