@@ -12,10 +12,12 @@
                                     1.25 mm, c0 = 23.4 m/s), full 0.4 s
   gate-paper                        elastic gate at the paper's set-up, full 0.4 s
 
-Each benchmark runs with pc; the plate also with BS3 at CFL 1 (the integrator study's cheapest
-ERK setting, docs/integrators.md) and with the total-Lagrangian solid; the gates with the
-single-rate pc at the paper's dt and the multi-rate pc (the default, and at the fluid's CFL
-step). Printed and
+Each benchmark runs with pc; the dam breaks and the plate also with BS3 at CFL 1 (the
+integrator study's cheapest ERK setting, docs/integrators.md; for the dam break the whole
+default run gives the front of pc, docs/performance.md), the plate with the total-Lagrangian
+solid, the gate at SPHinXsys' set-up with BS3 at CFL 0.7 (the largest step its stability study
+ran); the gates with the single-rate pc at the paper's dt and the multi-rate pc (the default,
+and at the fluid's CFL step). Printed and
 written (benchmarks/results.csv, or --out) per run: particles, steps, wall time, particle-steps
 per second (moving particles x steps / wall time), ns per particle-neighbour interaction (time in
 the right-hand side / (RHS evaluations x listed pairs); multi-rate runs count their slow
@@ -48,18 +50,26 @@ FULL_GATE = ["t_end=0.4", "frame_interval=0.4", "probe_interval=0.001"]
 BS3 = "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3"
 UNIT = ["probe_interval=0.01", "frame_interval=1.0", "t_end=1.0"]
 
+BS3_CFL1 = ["integrator=" + BS3, "dt=auto", "cfl=1.0"]
+
+
+def pc_and_bs3(case, sets):
+    """pc as given, and BS3 at its CFL-1 step over the same simulated time."""
+    return [("pc", case, sets), ("bs3", case, [s for s in sets if not s.startswith("dt=")] + BS3_CFL1)]
+
+
 # name -> list of (variant label, case, settings)
 BENCHMARKS = {
-    "dam-break-2d-10k": [("pc", *dam_break(2, 0.1 / 71, 200))],
-    "dam-break-2d-40k": [("pc", *dam_break(2, 0.1 / 141, 200))],
-    "dam-break-2d-160k": [("pc", *dam_break(2, 0.1 / 283, 200))],
-    "dam-break-2d-640k": [("pc", *dam_break(2, 0.1 / 566, 200))],
-    "dam-break-3d-200k": [("pc", *dam_break(3, 0.1 / 36, 100, ["tank_width=0.1", "tank_length=0.3"]))],
-    "dam-break-run-5k": [("pc", "dam-break", [])],
+    "dam-break-2d-10k": pc_and_bs3(*dam_break(2, 0.1 / 71, 200)),
+    "dam-break-2d-40k": pc_and_bs3(*dam_break(2, 0.1 / 141, 200)),
+    "dam-break-2d-160k": pc_and_bs3(*dam_break(2, 0.1 / 283, 200)),
+    "dam-break-2d-640k": pc_and_bs3(*dam_break(2, 0.1 / 566, 200)),
+    "dam-break-3d-200k": pc_and_bs3(*dam_break(3, 0.1 / 36, 100, ["tank_width=0.1", "tank_length=0.3"])),
+    "dam-break-run-5k": pc_and_bs3("dam-break", []),
     "plate": [
         ("pc", "oscillating-plate", ["dx=0.002", "dt=1e-5", *UNIT]),
         # BS3 at CFL 1, inside its stable range at alpha 0.1 (docs/integrators.md).
-        ("bs3", "oscillating-plate", ["dx=0.002", "integrator=" + BS3, "dt=auto", "cfl=1.0", *UNIT]),
+        ("bs3", "oscillating-plate", ["dx=0.002", *BS3_CFL1, *UNIT]),
         # The total-Lagrangian solid (not the paper's method): fixed pairs, no artificial stress.
         ("pc-total-lagrangian", "oscillating-plate", ["dx=0.002", "dt=1e-5", "solid_formulation=total_lagrangian", *UNIT]),
     ],
@@ -68,6 +78,7 @@ BENCHMARKS = {
         ("pc-multirate", "elastic-gate", GATE_SPHINXSYS + FULL_GATE),  # the default: dt 5e-6, 2 sub-steps
         # The fluid's CFL step (c0 = 23.4 m/s) and as many gate sub-steps as its limit needs.
         ("pc-multirate-cfl", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=0", "dt=auto"]),
+        ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["integrator=" + BS3, "dt=auto", "cfl=0.7"]),
     ],
     "gate-paper": [
         ("pc", "elastic-gate", FULL_GATE + ["substeps=1", "dt=3e-6"]),
@@ -109,7 +120,7 @@ def plot_scaling(rows, path):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for threads in sorted({r["threads"] for r in rows}):
         pts = sorted((r["moving_particles"], r["seconds_per_step"]) for r in rows
-                     if r["benchmark"].startswith("dam-break-2d") and r["threads"] == threads)
+                     if r["benchmark"].startswith("dam-break-2d") and r["integrator"] == "pc" and r["threads"] == threads)
         if pts:
             ax.loglog(*zip(*pts), "o-", label=f"{threads} thread{'s' if threads > 1 else ''}")
     if ax.lines:

@@ -294,6 +294,18 @@ class Determinism(RunFolders):
                     self.assertEqual(r.returncode, 0, r.stderr)
                 self.assert_same_run(one, two)
 
+    def test_adaptive_erk_steps_do_not_depend_on_the_thread_count(self):
+        # Tight tolerances under a loose CFL cap, so ARKode's error norm sets the steps; the dam
+        # break's 25 000 components are enough for its vector operations to run threaded.
+        sets = ["--set", "integrator=erk:ARKODE_BOGACKI_SHAMPINE_4_2_3", "--set", "rtol=1e-9",
+                "--set", "atol=1e-9", "--set", "cfl=4", "--set", "t_end=0.002", "--set", "frame_interval=0.001"]
+        one, two = self.path("erk-1"), self.path("erk-2")
+        for out, threads in [(one, "1"), (two, "2")]:
+            r = sphfsi("run", "dam-break", *sets, *QUIET, "--threads", threads, "--out", out)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertGreater(record(one)["integrator"]["statistics"]["accuracy_limited_steps"], 0)
+        self.assert_same_run(one, two)
+
 
 if __name__ == "__main__":
     SPHFSI = os.path.abspath(sys.argv.pop(1))
