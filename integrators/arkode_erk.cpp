@@ -5,12 +5,12 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
-#include "integrators/threaded_nvector.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
+
+#include "integrators/threaded_nvector.hpp"
 
 namespace sphfsi {
 
