@@ -15,11 +15,11 @@
 Each benchmark runs with pc; the dam breaks and the plate also with BS3 at CFL 1 (the
 integrator study's cheapest ERK setting, docs/integrators.md; for the dam break the whole
 default run gives the front of pc, docs/performance.md), the plate with the total-Lagrangian
-solid, the gate at SPHinXsys' set-up with BS3 at CFL 0.7 (the largest step its stability study
-ran); the gates with the single-rate pc at the paper's dt and the multi-rate pc (the default,
-and at the fluid's CFL step). Printed and
-written (benchmarks/results.csv, or --out) per run: particles, steps, wall time, particle-steps
-per second (moving particles x steps / wall time), ns per particle-neighbour interaction (time in
+solid, the gates with BS3 at CFL 0.7 (the largest step the gate's stability study ran), with
+the single-rate pc at the paper's dt and with the multi-rate pc (the default, and at SPHinXsys'
+set-up also at the fluid's CFL step). Printed and written (benchmarks/results.csv, or --out)
+per run: particles, steps, wall time, particle-steps per second (moving particles x steps /
+wall time), ns per particle-neighbour interaction (time in
 the right-hand side / (RHS evaluations x listed pairs); multi-rate runs count their slow
 evaluations only, so theirs is not comparable), peak memory per particle. With the dam-break
 sizes, a PNG of the time per step against the particle count (--plot).
@@ -83,6 +83,7 @@ BENCHMARKS = {
     "gate-paper": [
         ("pc", "elastic-gate", FULL_GATE + ["substeps=1", "dt=3e-6"]),
         ("pc-multirate", "elastic-gate", FULL_GATE),
+        ("bs3", "elastic-gate", FULL_GATE + ["integrator=" + BS3, "dt=auto", "cfl=0.7"]),
     ],
 }
 
