@@ -50,7 +50,12 @@ FULL_GATE = ["t_end=0.4", "frame_interval=0.4", "probe_interval=0.001"]
 BS3 = "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3"
 UNIT = ["probe_interval=0.01", "frame_interval=1.0", "t_end=1.0"]
 
-BS3_CFL1 = ["integrator=" + BS3, "dt=auto", "cfl=1.0"]
+def bs3_at(cfl):
+    """BS3, adaptive, its steps capped at this CFL number."""
+    return ["integrator=" + BS3, "dt=auto", f"cfl={cfl}"]
+
+
+BS3_CFL1 = bs3_at(1.0)
 
 
 def pc_and_bs3(case, sets):
@@ -78,12 +83,12 @@ BENCHMARKS = {
         ("pc-multirate", "elastic-gate", GATE_SPHINXSYS + FULL_GATE),  # the default: dt 5e-6, 2 sub-steps
         # The fluid's CFL step (c0 = 23.4 m/s) and as many gate sub-steps as its limit needs.
         ("pc-multirate-cfl", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=0", "dt=auto"]),
-        ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["integrator=" + BS3, "dt=auto", "cfl=0.7"]),
+        ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + bs3_at(0.7)),
     ],
     "gate-paper": [
         ("pc", "elastic-gate", FULL_GATE + ["substeps=1", "dt=3e-6"]),
         ("pc-multirate", "elastic-gate", FULL_GATE),
-        ("bs3", "elastic-gate", FULL_GATE + ["integrator=" + BS3, "dt=auto", "cfl=0.7"]),
+        ("bs3", "elastic-gate", FULL_GATE + bs3_at(0.7)),
     ],
 }
 

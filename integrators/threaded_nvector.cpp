@@ -45,7 +45,7 @@ template <class F> realtype blocked_sum(Length n, F term) {
   return sum;
 }
 
-/// An order-free reduction (max or min) over the components.
+/// The largest value(k) over the components (order-free, so exact; the minimum is -largest(-x)).
 template <class F> realtype largest(Length n, F value) {
   realtype m = -INFINITY;
 #pragma omp parallel for schedule(static) reduction(max : m) if (n >= parallel_from)

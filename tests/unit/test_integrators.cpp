@@ -154,8 +154,8 @@ TEST_CASE("threaded vector operations: as the serial ones compute them, whatever
     REQUIRE(SUNContext_Create(nullptr, &context) == 0);
     std::mt19937 gen{static_cast<unsigned>(n)};
     std::uniform_real_distribution<double> u(-2.0, 2.0);
-    N_Vector serial[3], threaded[3];
-    for (int v = 0; v < 3; ++v) {
+    N_Vector serial[2], threaded[2];
+    for (int v = 0; v < 2; ++v) {
       serial[v] = N_VNew_Serial(n, context);
       for (sunindextype k = 0; k < n; ++k) NV_Ith_S(serial[v], k) = u(gen);
       threaded[v] = N_VClone(serial[v]);
@@ -207,7 +207,7 @@ TEST_CASE("threaded vector operations: as the serial ones compute them, whatever
       CHECK(N_VWrmsNorm(threaded[0], threaded[1]) == norm);
     }
     omp_set_num_threads(before);
-    for (N_Vector v : {serial[0], serial[1], serial[2], threaded[0], threaded[1], threaded[2], out_s, out_t}) N_VDestroy(v);
+    for (N_Vector v : {serial[0], serial[1], threaded[0], threaded[1], out_s, out_t}) N_VDestroy(v);
     SUNContext_Free(&context);
   }
 }
