@@ -32,6 +32,21 @@ void list_cases(bool with_parameters) {
   }
 }
 
+/// A count such as --threads or --jobs: a whole number of at least 1. (CLI11's PositiveNumber
+/// names its range as 0 to the largest double.)
+const CLI::Validator at_least_one(
+    [](std::string& text) -> std::string {
+      std::size_t used = 0;
+      long value = 0;
+      try {
+        value = std::stol(text, &used);
+      } catch (const std::exception&) {
+      }
+      if (used == 0 || used != text.size()) return "'" + text + "' is not a whole number";
+      return value >= 1 ? "" : "'" + text + "': must be at least 1";
+    },
+    "N >= 1");
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -47,7 +62,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--resume", run.resume_dir, "continue the run in DIR from its last good checkpoint");
   run_cmd->add_option("--set", sets, "override a parameter: key=value (repeatable)")->take_all();
   run_cmd->add_option("--integrator", run.integrator, "pc or erk:TABLE_NAME");
-  run_cmd->add_option("--threads", run.threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--threads", run.threads, "OpenMP threads")->check(at_least_one);
   run_cmd->add_flag("--quiet", run.quiet, "no progress line or messages");
   run_cmd->add_flag("--overwrite", run.overwrite, "replace a run already in the output folder");
   bool no_plot = false;
@@ -60,8 +75,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--grid", sweep.grid, "key=v1,v2,... (repeatable: the Cartesian product)")->take_all();
   sweep_cmd->add_option("--set", sweep_sets, "override a parameter in every member: key=value")->take_all();
   sweep_cmd->add_option("--out", sweep.out_dir, "sweep folder (default sweeps/NAME)");
-  sweep_cmd->add_option("--jobs", sweep.jobs, "members run at once (default: cores / threads)")->check(CLI::PositiveNumber);
-  sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads per member (default 1)")->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--jobs", sweep.jobs, "members run at once (default: cores / threads)")->check(at_least_one);
+  sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads per member (default 1)")->check(at_least_one);
   bool sweep_no_plot = false;
   sweep_cmd->add_flag("--no-plot", sweep_no_plot, "do not draw the family plots");
 

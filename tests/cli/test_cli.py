@@ -55,6 +55,14 @@ class BadInput(unittest.TestCase):
                 self.assert_input_error(run("run", "dam-break", "--set", f"{key}={value}", *self.out()),
                                         key, "greater than zero")
 
+    def test_counts_below_one(self):
+        for option, value, words in [("--threads", "0", ["must be at least 1"]),
+                                     ("--threads", "1.5", ["not a whole number"])]:
+            with self.subTest(option=option, value=value):
+                self.assert_input_error(run("run", "dam-break", option, value, *self.out()), option, value, *words)
+        self.assert_input_error(run("sweep", "oscillating-plate", "--grid", "alpha=1,0.5", "--jobs", "-2", *self.out()),
+                                "--jobs", "must be at least 1")
+
     def test_unknown_butcher_table(self):
         self.assert_input_error(run("run", "dam-break", "--integrator", "erk:ARKODE_NOPE", *self.out()),
                                 "unknown Butcher table", "ARKODE_NOPE")
