@@ -239,8 +239,14 @@ int sweep_command(const SweepOptions& o, const std::string& self) {
     label = fs::path(o.target).stem().string();
   } else if (plan = preset_plan(o.target); !plan.members.empty()) {
   } else {
-    find_case(o.target);  // names the known cases if it is none
-    if (o.grid.empty()) throw InputError("sweep " + o.target + ": give --grid key=v1,v2,... (or a preset: gate-stiffness, gate-thickness)");
+    std::string presets;
+    for (const auto& p : preset_names()) presets += (presets.empty() ? "" : ", ") + p;
+    try {
+      find_case(o.target);
+    } catch (const InputError& e) {  // it names the known cases; a sweep also takes presets
+      throw InputError(std::string(e.what()) + "; sweep presets: " + presets + "; or a sweep FILE.toml");
+    }
+    if (o.grid.empty()) throw InputError("sweep " + o.target + ": give --grid key=v1,v2,... (or a preset: " + presets + ")");
     plan = grid_plan(o.target, o.grid);
   }
   if (!o.grid.empty() && o.target != plan.case_name) {

@@ -39,6 +39,10 @@ class BadInput(unittest.TestCase):
     def test_unknown_case(self):
         self.assert_input_error(run("run", "no-such-case", *self.out()), "unknown case", "no-such-case", "dam-break")
 
+    def test_unknown_sweep_target(self):
+        self.assert_input_error(run("sweep", "no-such-sweep", *self.out()), "unknown case", "no-such-sweep",
+                                "elastic-gate", "gate-stiffness", "gate-thickness")
+
     def test_unknown_key(self):
         self.assert_input_error(run("run", "dam-break", "--set", "dxx=1", *self.out()), "unknown parameter", "dxx")
 
