@@ -87,6 +87,10 @@ target_link_libraries(sphfsi PRIVATE sphfsi_lib CLI11::CLI11)
 # so it keeps compiling.
 add_executable(pair_cost benchmarks/pair_cost.cpp)
 target_link_libraries(pair_cost PRIVATE sphfsi_lib CLI11::CLI11)
+# Each OpenMP region's wall time against its threads' work, loaded into a run by
+# benchmarks/omp_regions.py (LD_PRELOAD; GCC's libgomp).
+add_library(omp_regions MODULE benchmarks/omp_regions.cpp)
+target_link_libraries(omp_regions PRIVATE OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 
 if(SPHFSI_BUILD_TESTS)
   enable_testing()
