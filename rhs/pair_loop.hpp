@@ -22,6 +22,9 @@ template <class Kernel> struct UniformSmoothing {
   Kernel kernel;
   Real pair_h(Index, Index) const { return kernel.h; }
   void evaluate(Index, Index, Real r, Real, Real& W, Real& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
+  // Two neighbours at once (the pair loop's lanes).
+  Array2 pair_h(Index, const Index (&)[2]) const { return Array2::Constant(kernel.h); }
+  void evaluate(const Array2& r, const Array2&, Array2& W, Array2& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
 };
 
 /// Variable spacing: each particle has its own h, a pair uses the symmetric mean
@@ -39,6 +42,18 @@ template <int D, class Kernel> struct PairMeanSmoothing {
     return s;
   }
   Real pair_h(Index i, Index j) const { return 0.5 * (h[i] + h[j]); }
+  Array2 pair_h(Index i, const Index (&j)[2]) const { return 0.5 * (h[i] + Array2(h[j[0]], h[j[1]])); }
+  /// Two neighbours at once: 1/h_ij and sigma(h_ij) computed for both lanes, which where h_j = h_i
+  /// are exactly the particle's inv_h and sigma (the same operations on the same h).
+  void evaluate(const Array2& r, const Array2& h_ij, Array2& W, Array2& dW_dr) const {
+    const Array2 inv = h_ij.inverse();
+    Array2 s = Array2::Constant(unit_normalisation);
+    for (int d = 0; d < D; ++d) s *= inv;
+    Array2 w, dw;
+    Kernel::shape(Array2(r * inv), w, dw);
+    W = s * w;
+    dW_dr = s * inv * dw;
+  }
   void evaluate(Index i, Index j, Real r, Real h_ij, Real& W, Real& dW_dr) const {
     // Most pairs lie inside one spacing region: then h_ij = h_i exactly, and the particle's
     // reciprocal and normalisation (the same numbers) save a division.
@@ -70,10 +85,11 @@ struct NeighborRange {
 
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 /// Two loops per particle: the first computes the geometry of every neighbour inside the
-/// support into a small buffer (independent iterations, and no branch on whether a neighbour
-/// is inside, so the CPU overlaps their square roots and divisions); the second applies the
-/// terms, whose sums onto i are the only chain from one neighbour to the next. One loop doing
-/// both was about 9 % slower on one thread (docs/performance.md).
+/// support into a small buffer, two neighbours a step (independent iterations, and no branch on
+/// whether a neighbour is inside, so the CPU overlaps their square roots and divisions); the
+/// second applies the terms, whose sums onto i are the only chain from one neighbour to the
+/// next. One loop doing both was about 9 % slower on one thread, one neighbour a step 1.2x
+/// slower (docs/performance.md).
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
 // force, out of line per pair).
 template <int D, class Smoothing, class Store, class... Terms>
@@ -95,31 +111,45 @@ template <int D, class Smoothing, class Store, class... Terms>
       first = std::lower_bound(first, last, from.begin);
       last = std::lower_bound(first, last, from.end);
     }
-    // Grows to the largest neighbour count once per thread, then is reused.
+    // Grows to the largest neighbour count once per thread, then is reused (one slot spare: the
+    // second lane of an odd count's last step is written there and not counted).
     thread_local std::vector<NeighborGeom<D>> inside;
-    if (inside.size() < static_cast<std::size_t>(last - first)) inside.resize(last - first);
+    const std::ptrdiff_t count = last - first;
+    if (inside.size() < static_cast<std::size_t>(count + 1)) inside.resize(count + 1);
     std::size_t n = 0;
-    for (const Index* it = first; it != last; ++it) {
-      const Index j = *it;
-      NeighborGeom<D>& ng = inside[n];
-      PairGeom<D>& g = ng.g;
-      ng.j = j;
-      g.r_ij = r_i - f.r[j];
-      const Real d2 = g.r_ij.squaredNorm();
-      g.h_ij = kernel.pair_h(i, j);
-      g.d_ij = std::sqrt(d2);
-      const Real eta2 = 0.01 * sq(g.h_ij);
-      Real dW_dr;
-      kernel.evaluate(i, j, g.d_ij, g.h_ij, g.W_ij, dW_dr);
+    // Two neighbours a step, side by side in the lanes of packed instructions: the steps are
+    // independent chains of dependent operations (load, subtract, square root, kernel, division),
+    // and two pairs per chain halve their number. Each lane is rounded as the scalar operations
+    // would round it (no fused operations, the same order), so results do not change.
+    for (std::ptrdiff_t k = 0; k < count; k += 2) {
+      const Index js[2] = {first[k], first[std::min<std::ptrdiff_t>(k + 1, count - 1)]};
+      Array2 x[D];  // component c of r_ij, one lane per neighbour
+      for (int c = 0; c < D; ++c) x[c] = r_i[c] - Array2(f.r[js[0]][c], f.r[js[1]][c]);
+      Array2 d2 = x[0] * x[0];
+      for (int c = 1; c < D; ++c) d2 += x[c] * x[c];
+      const Array2 h_ij = kernel.pair_h(i, js);
+      const Array2 d = d2.sqrt();
+      Array2 W, dW_dr;
+      kernel.evaluate(d, h_ij, W, dW_dr);
       // One division for three reciprocals: divisions dominate the cost of a pair.
-      const Real a = d2 + eta2, b = rho_i + f.rho[j];
-      const Real q = 1.0 / (g.d_ij * a * b);
-      g.inv_r2_eta2 = g.d_ij * b * q;
-      g.inv_rho_sum = g.d_ij * a * q;
-      g.gradW_ij = (dW_dr * a * b * q) * g.r_ij;
-      // Kept only inside the support 2h; a NaN position stays in, so its rates turn NaN and
-      // the divergence check catches it.
-      n += !(d2 >= 4.0 * sq(g.h_ij));
+      const Array2 a = d2 + 0.01 * (h_ij * h_ij), b = rho_i + Array2(f.rho[js[0]], f.rho[js[1]]);  // eta = 0.1 h
+      const Array2 q = (d * a * b).inverse();
+      const Array2 inv_r2_eta2 = d * b * q, inv_rho_sum = d * a * q, gradW_factor = dW_dr * a * b * q;
+      for (int l = 0; l < 2; ++l) {
+        NeighborGeom<D>& ng = inside[n];
+        PairGeom<D>& g = ng.g;
+        ng.j = js[l];
+        for (int c = 0; c < D; ++c) g.r_ij[c] = x[c][l];
+        g.d_ij = d[l];
+        g.h_ij = h_ij[l];
+        g.W_ij = W[l];
+        g.inv_r2_eta2 = inv_r2_eta2[l];
+        g.inv_rho_sum = inv_rho_sum[l];
+        g.gradW_ij = gradW_factor[l] * g.r_ij;
+        // Kept only inside the support 2h; a NaN position stays in, so its rates turn NaN and
+        // the divergence check catches it.
+        n += !(d2[l] >= 4.0 * sq(h_ij[l])) && (l == 0 || k + 1 < count);
+      }
     }
     RateAccumulator<D> acc;
     for (std::size_t k = 0; k < n; ++k) (terms.interact(i, inside[k].j, inside[k].g, f, acc), ...);

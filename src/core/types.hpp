@@ -12,6 +12,9 @@ using Index = std::int32_t;
 
 template <int D> using Vec = Eigen::Matrix<Real, D, 1>;
 template <int D> using Mat = Eigen::Matrix<Real, D, D>;
+/// Two values computed side by side, one per lane of a packed instruction (SSE2's width for
+/// doubles): the pair loop's two neighbours at a time.
+using Array2 = Eigen::Array<Real, 2, 1>;
 
 inline constexpr Real sq(Real x) { return x * x; }
 

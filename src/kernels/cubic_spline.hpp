@@ -18,14 +18,15 @@ template <int D> struct CubicSpline : RadialKernel<CubicSpline<D>> {
     if constexpr (D == 2) return 10.0 / (7.0 * std::numbers::pi * h * h);
     if constexpr (D == 3) return 1.0 / (std::numbers::pi * h * h * h);
   }
-  /// The kernel's shape w(R) and dw/dR, without the normalisation.
-  static void shape(Real R, Real& w, Real& dw_dR) {
+  /// The kernel's shape w(R) and dw/dR, without the normalisation; T is Real or Array2.
+  template <class T> static void shape(const T& R, T& w, T& dw_dR) {
     // Both pieces as one expression, 0.25 (2-R)+^3 - (1-R)+^3, without branches: in a flow that
     // has mixed, which piece a pair falls in is random and a branch mispredicts (1.2-1.4x per
     // pair with the viscosity's, docs/performance.md). max(x, 0) is written (x + |x|) / 2 (exact)
     // because GCC turns std::max here back into a branch.
-    const Real a2 = 2.0 - R, a1 = 1.0 - R;
-    const Real q2 = 0.5 * (a2 + std::abs(a2)), q1 = 0.5 * (a1 + std::abs(a1));
+    using std::abs;
+    const T a2 = 2.0 - R, a1 = 1.0 - R;
+    const T q2 = 0.5 * (a2 + abs(a2)), q1 = 0.5 * (a1 + abs(a1));
     w = 0.25 * q2 * q2 * q2 - q1 * q1 * q1;
     dw_dR = -0.75 * q2 * q2 + 3.0 * q1 * q1;
   }

@@ -19,6 +19,13 @@ template <class Kernel> struct RadialKernel {
     W = sigma * w;
     dW_dr = sigma * inv_h * dw;
   }
+  /// The same for two distances at once, each lane rounded as evaluate() rounds it.
+  void evaluate(const Array2& r, Array2& W, Array2& dW_dr) const {
+    Array2 w, dw;
+    Kernel::shape(Array2(r * inv_h), w, dw);
+    W = sigma * w;
+    dW_dr = sigma * inv_h * dw;
+  }
   Real value(Real r) const {
     Real W, dW;
     evaluate(r, W, dW);

@@ -17,14 +17,13 @@ template <int D> struct WendlandC2 : RadialKernel<WendlandC2<D>> {
     if constexpr (D == 2) return 7.0 / (4.0 * std::numbers::pi * h * h);
     if constexpr (D == 3) return 21.0 / (16.0 * std::numbers::pi * h * h * h);
   }
-  /// The kernel's shape w(R) and dw/dR, without the normalisation.
-  static void shape(Real R, Real& w, Real& dw_dR) {
-    if (R >= 2.0) {
-      w = dw_dR = 0.0;
-      return;
-    }
-    const Real a = 1.0 - 0.5 * R;
-    const Real a3 = a * a * a;
+  /// The kernel's shape w(R) and dw/dR, without the normalisation; T is Real or Array2.
+  template <class T> static void shape(const T& R, T& w, T& dw_dR) {
+    // (1 - R/2)+ written (x + |x|) / 2 (exact): zero beyond the support 2h, without a branch.
+    using std::abs;
+    const T x = 1.0 - 0.5 * R;
+    const T a = 0.5 * (x + abs(x));
+    const T a3 = a * a * a;
     w = a3 * a * (2.0 * R + 1.0);
     dw_dR = -5.0 * R * a3;
   }

@@ -1,8 +1,13 @@
-// Kernels: normalisation, compact support and the derivative against a finite difference.
+// Kernels: normalisation, compact support, the derivative against a finite difference, and the
+// pair loop's two-lane evaluation against the scalar one.
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
+#include "rhs/pair_loop.hpp"
 #include "src/kernels/cubic_spline.hpp"
 #include "src/kernels/wendland_c2.hpp"
 
@@ -84,4 +89,58 @@ TEST_CASE("cubic spline matches METHOD Eq. 12 at its knots", "[kernel]") {
   CHECK(k.value(0.0) == Approx(sigma));
   CHECK(k.value(h) == Approx(0.25 * sigma));
   CHECK(k.value(1.5 * h) == Approx(sigma / 4.0 * 0.125));
+}
+
+namespace {
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+}  // namespace
+
+// The pair loop evaluates two neighbours at once (rhs/pair_loop.hpp); its results are the
+// scalar ones only if every lane is rounded as the scalar code rounds it.
+TEMPLATE_TEST_CASE("kernels in two lanes give the scalar values bit for bit", "[kernel]", CubicSpline<2>,
+                   CubicSpline<3>, WendlandC2<2>, WendlandC2<3>) {
+  const TestType k(0.0026);
+  for (double R = 0.0; R < 2.3; R += 0.0137) {
+    const Array2 r(R * k.h, (2.3 - R) * k.h);
+    Array2 W, dW;
+    k.evaluate(r, W, dW);
+    for (int l = 0; l < 2; ++l) {
+      double w, dw;
+      k.evaluate(r[l], w, dw);
+      CHECK(bits(W[l]) == bits(w));
+      CHECK(bits(dW[l]) == bits(dw));
+    }
+  }
+}
+
+TEST_CASE("the pair loop's smoothing in two lanes gives the pairwise values bit for bit", "[kernel]") {
+  // Three spacings as a variable-spacing scene has them, and a uniform one.
+  const std::vector<Real> h = {1.3e-3, 2.6e-3, 1.3e-3, 1.625e-3};
+  std::vector<Real> inv_h, sigma;
+  PairMeanSmoothing<2, CubicSpline<2>> variable{h.data(), nullptr, nullptr};
+  for (Real hi : h) inv_h.push_back(1.0 / hi), sigma.push_back(variable.normalisation(1.0 / hi));
+  variable.inv_h = inv_h.data();
+  variable.sigma = sigma.data();
+  const UniformSmoothing<CubicSpline<2>> uniform{CubicSpline<2>(1.3e-3)};
+  auto check = [](const auto& smoothing, Index i, Index j0, Index j1, Real r0, Real r1) {
+    const Index js[2] = {j0, j1};
+    const Array2 h_ij = smoothing.pair_h(i, js), r(r0, r1);
+    Array2 W, dW;
+    smoothing.evaluate(r, h_ij, W, dW);
+    for (int l = 0; l < 2; ++l) {
+      const Real h_pair = smoothing.pair_h(i, js[l]);
+      Real w, dw;
+      smoothing.evaluate(i, js[l], r[l], h_pair, w, dw);
+      CHECK(bits(h_ij[l]) == bits(h_pair));
+      CHECK(bits(W[l]) == bits(w));
+      CHECK(bits(dW[l]) == bits(dw));
+    }
+  };
+  for (Index i = 0; i < 4; ++i)
+    for (Index j0 = 0; j0 < 4; ++j0)
+      for (Index j1 = 0; j1 < 4; ++j1)
+        for (Real R : {0.0, 0.3, 0.99, 1.0, 1.7, 2.0, 2.4}) {
+          check(variable, i, j0, j1, R * h[i], (2.4 - R) * h[j1]);
+          check(uniform, i, j0, j1, R * 1.3e-3, (2.4 - R) * 1.3e-3);
+        }
 }
