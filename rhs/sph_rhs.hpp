@@ -180,14 +180,18 @@ template <int D> class SphRhs final : public OdeSystem {
       return;
     }
     const std::size_t explicit_end = layout_.stress_offset();
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < explicit_end; ++k) y_out[k] = y0[k] + dt * rate[k];
     const Index begin = layout_.solid_begin, end = layout_.n_moving;
-#pragma omp parallel for schedule(static)
-    for (Index i = begin; i < end; ++i) {
-      const Index k = i - begin;
-      const Mat<D> S = semi_implicit_stress<D>(unpack_symmetric<D>(layout_.stress(y0, i)), strain_term_[k], spin_[k], dt);
-      pack_symmetric<D>(S, layout_.stress(y_out, i));
+    // One region for both loops (they write disjoint parts of y_out): docs/performance.md, ninth round.
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) nowait
+      for (std::size_t k = 0; k < explicit_end; ++k) y_out[k] = y0[k] + dt * rate[k];
+#pragma omp for schedule(static)
+      for (Index i = begin; i < end; ++i) {
+        const Index k = i - begin;
+        const Mat<D> S = semi_implicit_stress<D>(unpack_symmetric<D>(layout_.stress(y0, i)), strain_term_[k], spin_[k], dt);
+        pack_symmetric<D>(S, layout_.stress(y_out, i));
+      }
     }
   }
 
@@ -351,52 +355,58 @@ template <int D> class SphRhs final : public OdeSystem {
     }
   }
 
-  /// unpack() of particles [begin, end) only (the fast part reads the solid alone).
+  /// unpack() of particles [begin, end) only (the fast part reads the solid alone). One parallel
+  /// region whose loops meet at barriers: a region costs a few microseconds to start and join,
+  /// as much as a small scene's work in it (docs/performance.md, ninth round).
   void unpack(const Real* y, Index begin, Index end) {
     const Index F = layout_.solid_begin, M = layout_.n_moving;
-#pragma omp parallel for schedule(static)
-    for (Index i = begin; i < std::min(end, M); ++i) {
-      position_[i] = layout_.position(y, i);
-      velocity_[i] = layout_.velocity(y, i);
-    }
     fields_.rho = y + layout_.density_offset();
     const Real* rho = fields_.rho;
-    compute_pressure(rho, begin, end);
     const Real* m = scene_.particles.mass.data();
-#pragma omp parallel for schedule(static)
-    for (Index i = begin; i < end; ++i) {
-      volume_[i] = m[i] / rho[i];
-      p_over_rho2_[i] = pressure_[i] / (rho[i] * rho[i]);
-    }
     const bool artificial_stress = scene_.has(Term::artificial_stress);
     const Real e = scene_.solid_options.artificial_stress_e;
-#pragma omp parallel for schedule(static)
-    for (Index i = std::max(begin, F); i < std::min(end, M); ++i) {
-      deviatoric_[i] = unpack_symmetric<D>(layout_.stress(y, i));
-      const Mat<D> sigma = deviatoric_[i] - pressure_[i] * Mat<D>::Identity();
-      stress_over_rho2_[i] = sigma / (rho[i] * rho[i]);
-      if (artificial_stress) artificial_stress_[i] = artificial_stress_tensor<D>(sigma, rho[i], e);
+#pragma omp parallel
+    {
+#pragma omp for schedule(static) nowait
+      for (Index i = begin; i < std::min(end, M); ++i) {
+        position_[i] = layout_.position(y, i);
+        velocity_[i] = layout_.velocity(y, i);
+      }
+      compute_pressure(rho, begin, end);
+#pragma omp for schedule(static) nowait
+      for (Index i = begin; i < end; ++i) {
+        volume_[i] = m[i] / rho[i];
+        p_over_rho2_[i] = pressure_[i] / (rho[i] * rho[i]);
+      }
+#pragma omp for schedule(static)
+      for (Index i = std::max(begin, F); i < std::min(end, M); ++i) {
+        deviatoric_[i] = unpack_symmetric<D>(layout_.stress(y, i));
+        const Mat<D> sigma = deviatoric_[i] - pressure_[i] * Mat<D>::Identity();
+        stress_over_rho2_[i] = sigma / (rho[i] * rho[i]);
+        if (artificial_stress) artificial_stress_[i] = artificial_stress_tensor<D>(sigma, rho[i], e);
+      }
     }
   }
 
   /// Pressures of particles [begin, end); walls (all of them, as they copy fluid pressures) when
-  /// the range reaches them.
+  /// the range reaches them. Called inside unpack()'s parallel region: its loops share the work
+  /// of that region's threads and end at barriers.
   void compute_pressure(const Real* rho, Index begin, Index end) {
     const auto& P = scene_.particles;
     const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
     const bool free_surface = scene_.has(Term::free_surface);
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static) nowait
     for (Index i = begin; i < std::min(end, F); ++i) {
       const Real p = eos_.pressure(rho[i]);
       pressure_[i] = free_surface ? free_surface_.pressure(rho[i], p) : p;
     }
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (Index i = std::max(begin, F); i < std::min(end, M); ++i) pressure_[i] = solid_eos_.pressure(rho[i]);
     if (end <= M) return;
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (Index i = M; i < N; ++i)
       if (P.pressure_source[i] == i) pressure_[i] = DummyWalls::wall_pressure(eos_.pressure(rho[i]));
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (Index i = M; i < N; ++i)
       if (P.pressure_source[i] != i) pressure_[i] = pressure_[P.pressure_source[i]];
   }
