@@ -18,50 +18,29 @@
 namespace sphfsi {
 
 /// One smoothing length for every pair (uniform spacing): the kernel's constants are folded.
+/// pair_h and evaluate take one neighbour j (T = Real) or two (T = Array2, the pair loop's lanes).
 template <class Kernel> struct UniformSmoothing {
   Kernel kernel;
   Real pair_h(Index, Index) const { return kernel.h; }
-  void evaluate(Index, Index, Real r, Real, Real& W, Real& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
-  // Two neighbours at once (the pair loop's lanes).
   Array2 pair_h(Index, const Index (&)[2]) const { return Array2::Constant(kernel.h); }
-  void evaluate(const Array2& r, const Array2&, Array2& W, Array2& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
+  template <class T> void evaluate(const T& r, const T&, T& W, T& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
 };
 
 /// Variable spacing: each particle has its own h, a pair uses the symmetric mean
 /// h_ij = (h_i + h_j) / 2, so W_ij = W_ji and the pair forces stay equal and opposite.
 template <int D, class Kernel> struct PairMeanSmoothing {
-  const Real* h;        // per particle [m]
-  const Real* inv_h;    // 1 / h per particle, from scaling()
-  const Real* sigma;    // the kernel's normalisation at each particle's h, from scaling()
+  const Real* h;  // per particle [m]
   Real unit_normalisation = Kernel::normalisation(1.0);  // sigma at h = 1
 
-  /// 1/h and sigma(h) as evaluate() computes them for a pair.
-  Real normalisation(Real inv) const {
-    Real s = unit_normalisation;
-    for (int d = 0; d < D; ++d) s *= inv;
-    return s;
-  }
   Real pair_h(Index i, Index j) const { return 0.5 * (h[i] + h[j]); }
   Array2 pair_h(Index i, const Index (&j)[2]) const { return 0.5 * (h[i] + Array2(h[j[0]], h[j[1]])); }
-  /// Two neighbours at once: 1/h_ij and sigma(h_ij) computed for both lanes, which where h_j = h_i
-  /// are exactly the particle's inv_h and sigma (the same operations on the same h).
-  void evaluate(const Array2& r, const Array2& h_ij, Array2& W, Array2& dW_dr) const {
-    const Array2 inv = h_ij.inverse();
-    Array2 s = Array2::Constant(unit_normalisation);
-    for (int d = 0; d < D; ++d) s *= inv;
-    Array2 w, dw;
-    Kernel::shape(Array2(r * inv), w, dw);
-    W = s * w;
-    dW_dr = s * inv * dw;
-  }
-  void evaluate(Index i, Index j, Real r, Real h_ij, Real& W, Real& dW_dr) const {
-    // Most pairs lie inside one spacing region: then h_ij = h_i exactly, and the particle's
-    // reciprocal and normalisation (the same numbers) save a division.
-    const bool same = h[i] == h[j];
-    const Real inv = same ? inv_h[i] : 1.0 / h_ij;
-    const Real s = same ? sigma[i] : normalisation(inv);
-    Real w, dw;
-    Kernel::shape(r * inv, w, dw);
+  /// The kernel at the pair's h: sigma(h_ij) = sigma(1) / h_ij^D.
+  template <class T> void evaluate(const T& r, const T& h_ij, T& W, T& dW_dr) const {
+    const T inv = 1.0 / h_ij;
+    T s = unit_normalisation * inv;
+    for (int d = 1; d < D; ++d) s *= inv;
+    T w, dw;
+    Kernel::shape(T(r * inv), w, dw);
     W = s * w;
     dW_dr = s * inv * dw;
   }

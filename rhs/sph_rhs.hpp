@@ -247,14 +247,7 @@ template <int D> class SphRhs final : public OdeSystem {
 
   template <class Kernel> void choose_smoothing() {
     if (scene_.variable_spacing()) {
-      PairMeanSmoothing<D, Kernel> smoothing{smoothing_length_.data(), nullptr, nullptr};
-      for (Real h : smoothing_length_) {
-        inverse_smoothing_length_.push_back(1.0 / h);
-        kernel_normalisation_.push_back(smoothing.normalisation(1.0 / h));
-      }
-      smoothing.inv_h = inverse_smoothing_length_.data();
-      smoothing.sigma = kernel_normalisation_.data();
-      build_passes<Kernel>(smoothing);
+      build_passes<Kernel>(PairMeanSmoothing<D, Kernel>{smoothing_length_.data()});
     } else
       build_passes<Kernel>(UniformSmoothing<Kernel>{Kernel(scene_.options.smoothing_length)});
   }
@@ -451,7 +444,6 @@ template <int D> class SphRhs final : public OdeSystem {
   StateLayout<D> layout_;
   NeighborList<D> neighbors_;
   std::vector<Real> smoothing_length_;  // per particle
-  std::vector<Real> inverse_smoothing_length_, kernel_normalisation_;  // variable spacing only
   Real min_smoothing_length_ = 0.0;
   std::size_t first_pairs_ = 0;  // neighbour pairs of the first list this run built
   std::vector<Vec<D>> normal_;          // interface normals (zero elsewhere)

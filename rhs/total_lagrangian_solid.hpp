@@ -56,7 +56,7 @@ template <int D, class Smoothing, class Store> class TotalLagrangianSolid final 
         const Real d = r_ij.norm(), h_ij = kernel.pair_h(i, j);
         if (!(d < 2.0 * h_ij)) continue;
         Real W, dW_dr;
-        kernel.evaluate(i, j, d, h_ij, W, dW_dr);
+        kernel.evaluate(d, h_ij, W, dW_dr);
         const Vec<D> gradW = (dW_dr / d) * r_ij;
         const Real volume = mass[j] / rho0[j];
         pairs_.push_back({j, W, volume * gradW, mass[j] * gradW, h_ij});

@@ -12,17 +12,11 @@ template <class Kernel> struct RadialKernel {
       : h(smoothing_length), inv_h(1.0 / smoothing_length), sigma(Kernel::normalisation(smoothing_length)) {}
 
   Real support() const { return 2.0 * h; }
-  /// W and dW/dr together (one pass over the branches), for the pair loop.
-  void evaluate(Real r, Real& W, Real& dW_dr) const {
-    Real w, dw;
-    Kernel::shape(r * inv_h, w, dw);
-    W = sigma * w;
-    dW_dr = sigma * inv_h * dw;
-  }
-  /// The same for two distances at once, each lane rounded as evaluate() rounds it.
-  void evaluate(const Array2& r, Array2& W, Array2& dW_dr) const {
-    Array2 w, dw;
-    Kernel::shape(Array2(r * inv_h), w, dw);
+  /// W and dW/dr together, for one distance (T = Real) or two side by side (T = Array2, the
+  /// pair loop's lanes, each rounded as the scalar is).
+  template <class T> void evaluate(const T& r, T& W, T& dW_dr) const {
+    T w, dw;
+    Kernel::shape(T(r * inv_h), w, dw);
     W = sigma * w;
     dW_dr = sigma * inv_h * dw;
   }

@@ -116,11 +116,7 @@ TEMPLATE_TEST_CASE("kernels in two lanes give the scalar values bit for bit", "[
 TEST_CASE("the pair loop's smoothing in two lanes gives the pairwise values bit for bit", "[kernel]") {
   // Three spacings as a variable-spacing scene has them, and a uniform one.
   const std::vector<Real> h = {1.3e-3, 2.6e-3, 1.3e-3, 1.625e-3};
-  std::vector<Real> inv_h, sigma;
-  PairMeanSmoothing<2, CubicSpline<2>> variable{h.data(), nullptr, nullptr};
-  for (Real hi : h) inv_h.push_back(1.0 / hi), sigma.push_back(variable.normalisation(1.0 / hi));
-  variable.inv_h = inv_h.data();
-  variable.sigma = sigma.data();
+  const PairMeanSmoothing<2, CubicSpline<2>> variable{h.data()};
   const UniformSmoothing<CubicSpline<2>> uniform{CubicSpline<2>(1.3e-3)};
   auto check = [](const auto& smoothing, Index i, Index j0, Index j1, Real r0, Real r1) {
     const Index js[2] = {j0, j1};
@@ -130,10 +126,15 @@ TEST_CASE("the pair loop's smoothing in two lanes gives the pairwise values bit 
     for (int l = 0; l < 2; ++l) {
       const Real h_pair = smoothing.pair_h(i, js[l]);
       Real w, dw;
-      smoothing.evaluate(i, js[l], r[l], h_pair, w, dw);
+      smoothing.evaluate(r[l], h_pair, w, dw);
       CHECK(bits(h_ij[l]) == bits(h_pair));
       CHECK(bits(W[l]) == bits(w));
       CHECK(bits(dW[l]) == bits(dw));
+      // And it is the kernel at the pair's smoothing length (to rounding: sigma is computed
+      // another way).
+      const CubicSpline<2> at_pair(h_pair);
+      CHECK(w == Approx(at_pair.value(r[l])).epsilon(1e-13).margin(1e-12 * at_pair.sigma));
+      CHECK(dw == Approx(at_pair.derivative(r[l])).epsilon(1e-13).margin(1e-12 * at_pair.sigma / h_pair));
     }
   };
   for (Index i = 0; i < 4; ++i)
