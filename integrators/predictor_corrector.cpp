@@ -12,10 +12,21 @@ void PredictorCorrector::initialize(OdeSystem& system, double t0, Real* y) {
   t0_ = t_ = t0;
   rate_.assign(system.size(), 0.0);
   half_.assign(system.size(), 0.0);
+  everything_ = system.all_components();
   if (multirate()) {
     if (!system.has_fast_part()) throw InputError("multi-rate pc (substeps != 1) needs a system with a fast part");
     slow_.assign(system.size(), 0.0);
     fast_.assign(system.size(), 0.0);
+    fast_part_ = system.fast_components();
+    slow_part_.clear();
+    std::size_t next = 0;  // the gaps between the fast ranges
+    for (const ComponentRange& range : fast_part_) {
+      if (range.begin < next || range.end < range.begin || range.end > system.size())
+        throw std::logic_error("fast components must be increasing ranges inside the state");
+      if (range.begin > next) slow_part_.push_back({next, range.begin});
+      next = range.end;
+    }
+    if (next < system.size()) slow_part_.push_back({next, system.size()});
   }
 }
 
@@ -26,33 +37,38 @@ void PredictorCorrector::evaluate_start() {
   }
   system_->rhs_fast(t_, y_, fast_.data());
   system_->rhs_slow(t_, y_, slow_.data());
-  sum_parts();
+  sum_parts(everything_);  // fast_ stays zero off the fast part's components
 }
 
-void PredictorCorrector::sum_parts() {
-  const std::size_t n = rate_.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) rate_[k] = slow_[k] + fast_[k];
+void PredictorCorrector::sum_parts(const ComponentRanges& part) {
+#pragma omp parallel if (worth_a_team(component_count(part)))
+  for (const ComponentRange& range : part) {
+#pragma omp for schedule(static) nowait
+    for (std::size_t k = range.begin; k < range.end; ++k) rate_[k] = slow_[k] + fast_[k];
+  }
 }
 
 void PredictorCorrector::multirate_step(double dt, int m) {
   // Predictor: the whole system's rate at y_n; then the slow rate at the midpoint, held.
-  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data());
+  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data(), everything_);
   system_->finish_stage(t_ + 0.5 * dt, half_.data());
   system_->rhs_slow(t_ + 0.5 * dt, half_.data(), slow_.data());
-  // Corrector: m predictor-corrector sub-steps of z' = slow + f_fast(z) from y_n, in place. The
-  // first sub-step reuses f_fast(y_n); increment() reads the fast part's last evaluation, which
-  // is of the sub-step's own starting state.
+  // Corrector: m predictor-corrector sub-steps of z' = slow + f_fast(z) from y_n, in place, on
+  // the fast part's components. The first sub-step reuses f_fast(y_n); increment() reads the
+  // fast part's last evaluation, which is of the sub-step's own starting state.
   const double h = dt / m;
   for (int k = 0; k < m; ++k) {
     const double t = t_ + k * h;
     if (k > 0) system_->rhs_fast(t, y_, fast_.data());
-    sum_parts();
-    system_->increment(y_, 0.5 * h, rate_.data(), half_.data());
+    sum_parts(fast_part_);
+    system_->increment(y_, 0.5 * h, rate_.data(), half_.data(), fast_part_);
     system_->rhs_fast(t + 0.5 * h, half_.data(), fast_.data());
-    sum_parts();
-    system_->increment(y_, h, rate_.data(), y_);
+    sum_parts(fast_part_);
+    system_->increment(y_, h, rate_.data(), y_, fast_part_);
   }
+  // The other components see the slow rate alone over the sub-steps: the same m increments
+  // (so the same rounding) as sub-stepping them with the rest, without their sub-stage work.
+  for (int k = 0; k < m; ++k) system_->increment(y_, h, slow_.data(), y_, slow_part_);
   system_->finish_stage(t_ + dt, y_);
   stats_.rhs_evaluations += 2;
   stats_.fast_evaluations += 2 * m;
@@ -62,10 +78,10 @@ void PredictorCorrector::multirate_step(double dt, int m) {
 }
 
 void PredictorCorrector::step(double dt) {
-  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data());
+  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data(), everything_);
   system_->finish_stage(t_ + 0.5 * dt, half_.data());
   system_->rhs(t_ + 0.5 * dt, half_.data(), rate_.data());
-  system_->increment(y_, dt, rate_.data(), y_);
+  system_->increment(y_, dt, rate_.data(), y_, everything_);
   system_->finish_stage(t_ + dt, y_);
   stats_.rhs_evaluations += 2;
   ++stats_.steps;

@@ -15,7 +15,9 @@ namespace sphfsi {
 /// the same predictor-corrector over m sub-steps of dt/m (the classic solid sub-cycling):
 ///   y_half = y_n + dt/2 (f_s + f_f)(y_n);   z' = f_s(y_half) + f_f(z), z(t_n) = y_n -> y_{n+1}.
 /// Second order; 2 slow and 2m fast evaluations a step. dt is then the slow part's limit (or the
-/// fixed step), and m given or, with substeps = 0, ceil(dt / the full system's limit).
+/// fixed step), and m given or, with substeps = 0, ceil(dt / the full system's limit). Only the
+/// fast part's components (OdeSystem::fast_components) are sub-stepped with their sub-stages;
+/// the others take the m sub-steps' increments of the held slow rate alone.
 class PredictorCorrector final : public Integrator {
  public:
   explicit PredictorCorrector(double fixed_step, int substeps = 1) : fixed_step_(fixed_step), substeps_(substeps) {}
@@ -33,7 +35,7 @@ class PredictorCorrector final : public Integrator {
   void multirate_step(double dt, int substeps);
   /// The rate at (t_, y_) into rate_ (and its parts into slow_, fast_ when multi-rate).
   void evaluate_start();
-  void sum_parts();  // rate_ = slow_ + fast_
+  void sum_parts(const ComponentRanges& part);  // rate_ = slow_ + fast_ on the part
   bool multirate() const { return substeps_ != 1; }
 
   double fixed_step_;
@@ -43,7 +45,11 @@ class PredictorCorrector final : public Integrator {
   double t0_ = 0.0, t_ = 0.0;
   long fixed_steps_taken_ = 0;  // t = t0 + k dt exactly for fixed steps (no drift)
   std::vector<Real> rate_, half_;
-  std::vector<Real> slow_, fast_;  // multi-rate only
+  ComponentRanges everything_;
+  // Multi-rate only: the rates of the two parts, and the components the fast part changes
+  // (sub-stepped) and the others (advanced by the slow rate alone).
+  std::vector<Real> slow_, fast_;
+  ComponentRanges fast_part_, slow_part_;
   IntegratorStats stats_;
 };
 

@@ -6,14 +6,13 @@
 #include <cmath>
 #include <vector>
 
+#include "src/core/parallel.hpp"
+
 namespace sphfsi {
 namespace {
 
 using Length = sunindextype;
 
-// Shorter vectors stay on one thread: starting the team costs about as much as a few thousand
-// additions. Either way every component and every block sum is the same.
-constexpr Length parallel_from = 8192;
 // The sums of the norms: each block of this many components in order, then the blocks in order.
 constexpr Length block = 4096;
 
@@ -24,7 +23,7 @@ Length length(N_Vector v) { return NV_LENGTH_S(v); }
 template <class F> void each(N_Vector z, F f) {
   const Length n = length(z);
   realtype* zd = data(z);
-#pragma omp parallel for schedule(static) if (n >= parallel_from)
+#pragma omp parallel for schedule(static) if (worth_a_team(std::size_t(n)))
   for (Length k = 0; k < n; ++k) zd[k] = f(k);
 }
 
@@ -34,7 +33,7 @@ template <class F> realtype blocked_sum(Length n, F term) {
   thread_local std::vector<realtype> partial;  // grows once, then reused
   partial.resize(std::size_t(blocks));
   realtype* p = partial.data();
-#pragma omp parallel for schedule(static) if (n >= parallel_from)
+#pragma omp parallel for schedule(static) if (worth_a_team(std::size_t(n)))
   for (Length b = 0; b < blocks; ++b) {
     realtype s = 0.0;
     for (Length k = b * block; k < std::min(n, (b + 1) * block); ++k) s += term(k);
@@ -48,7 +47,7 @@ template <class F> realtype blocked_sum(Length n, F term) {
 /// The largest value(k) over the components (order-free, so exact; the minimum is -largest(-x)).
 template <class F> realtype largest(Length n, F value) {
   realtype m = -INFINITY;
-#pragma omp parallel for schedule(static) reduction(max : m) if (n >= parallel_from)
+#pragma omp parallel for schedule(static) reduction(max : m) if (worth_a_team(std::size_t(n)))
   for (Length k = 0; k < n; ++k) m = std::max(m, value(k));
   return m;
 }

@@ -124,17 +124,21 @@ template <int D> class SphRhs final : public OdeSystem {
 
   /// The multi-rate split: the fast part is the solid's own stress waves (its solid-solid
   /// sums), the slow part everything else (the fluid, the walls, the solid's coupling to the
-  /// fluid, gravity). rhs = rhs_slow + rhs_fast up to rounding.
+  /// fluid, gravity). rhs = rhs_slow + rhs_fast up to rounding, where rhs_fast writes the
+  /// solid's rates alone (fast_components(); the others are zero).
   bool has_fast_part() const override { return bool(solid_internal_pass_) && scene_.has_fluid(); }
   void rhs_fast(Real, const Real* y, Real* ydot) override {
     const auto start = begin_evaluation(y, ydot, true);
-    const Index F = layout_.solid_begin, M = layout_.n_moving, N = layout_.n_total;
-    std::fill(target_.drdt, target_.drdt + D * F, 0.0);
-    std::fill(target_.dvdt, target_.dvdt + D * F, 0.0);
-    std::fill(target_.drhodt, target_.drhodt + F, 0.0);
-    std::fill(target_.drhodt + M, target_.drhodt + N, 0.0);
     solid_internal_pass_->run(neighbors_, fields_);
-    end_evaluation(ydot, start);
+    end_evaluation(ydot, start, layout_.solid_begin);
+  }
+  /// The solid's positions, velocities, densities and stresses.
+  ComponentRanges fast_components() const override {
+    const auto F = std::size_t(layout_.solid_begin), M = std::size_t(layout_.n_moving);
+    return {{D * F, D * M},
+            {layout_.velocity_offset() + D * F, layout_.velocity_offset() + D * M},
+            {layout_.density_offset() + F, layout_.density_offset() + M},
+            {layout_.stress_offset(), size()}};
   }
   void rhs_slow(Real, const Real* y, Real* ydot) override {
     const auto start = begin_evaluation(y, ydot);
@@ -174,18 +178,29 @@ template <int D> class SphRhs final : public OdeSystem {
   /// The predictor-corrector's update: explicit for every field but the solid stress, which
   /// follows Eq. 28 (semi-implicit in the rotation) with D and W of the rate just evaluated.
   /// y0 and y_out may be the same vector: each particle's stress is read before it is written.
-  void increment(const Real* y0, Real dt, const Real* rate, Real* y_out) override {
+  /// A part has the stress block whole or not at all.
+  void increment(const Real* y0, Real dt, const Real* rate, Real* y_out, const ComponentRanges& part) override {
     if (!scene_.has_solid() || !scene_.solid_options.semi_implicit_stress) {
-      OdeSystem::increment(y0, dt, rate, y_out);
+      OdeSystem::increment(y0, dt, rate, y_out, part);
       return;
     }
     const std::size_t explicit_end = layout_.stress_offset();
-    const Index begin = layout_.solid_begin, end = layout_.n_moving;
-    // One region for both loops (they write disjoint parts of y_out): docs/performance.md, ninth round.
-#pragma omp parallel
+    bool stress = false;
+    for (const ComponentRange& range : part) {
+      if (range.end <= explicit_end) continue;
+      if (range.begin > explicit_end || range.end != size())
+        throw std::logic_error("an increment takes the solid's stresses whole or not at all");
+      stress = true;
+    }
+    const Index begin = layout_.solid_begin, end = stress ? layout_.n_moving : begin;
+    // One region for all loops (they write disjoint parts of y_out): docs/performance.md, ninth
+    // round. Eq. 28 costs tens of operations a particle: worth a team for any solid.
+#pragma omp parallel if (stress || worth_a_team(component_count(part)))
     {
+      for (const ComponentRange& range : part) {
 #pragma omp for schedule(static) nowait
-      for (std::size_t k = 0; k < explicit_end; ++k) y_out[k] = y0[k] + dt * rate[k];
+        for (std::size_t k = range.begin; k < std::min(range.end, explicit_end); ++k) y_out[k] = y0[k] + dt * rate[k];
+      }
 #pragma omp for schedule(static)
       for (Index i = begin; i < end; ++i) {
         const Index k = i - begin;
@@ -215,11 +230,10 @@ template <int D> class SphRhs final : public OdeSystem {
   /// part's sub-steps is still rebuilt as soon as the fluid has moved too far from them.)
   std::chrono::steady_clock::time_point begin_evaluation(const Real* y, Real* ydot, bool fast_part = false) {
     const auto start = std::chrono::steady_clock::now();
-    if (fast_part)
-      unpack(y, layout_.solid_begin, layout_.n_moving);
-    else
-      unpack(y);
-    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
+    // Only the solid has moved since the last evaluation when this one is the fast part's.
+    const Index moved_begin = fast_part ? layout_.solid_begin : 0;
+    unpack(y, moved_begin, fast_part ? layout_.n_moving : layout_.n_total);
+    if (neighbors_.update(position_, layout_.n_moving, moved_begin)) check_clumping();
     target_.drdt = ydot + layout_.position_offset();
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
@@ -228,9 +242,10 @@ template <int D> class SphRhs final : public OdeSystem {
     if (!fast_part) update_normals();
     return start;
   }
-  void end_evaluation(Real* ydot, std::chrono::steady_clock::time_point start) {
+  /// Rates of particles [rates_begin, n_moving) were written (the fast part's: the solid's).
+  void end_evaluation(Real* ydot, std::chrono::steady_clock::time_point start, Index rates_begin = 0) {
     hold_clamped(ydot);
-    check_rates(ydot);
+    check_rates(ydot, rates_begin);
     ++evaluations_;
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
@@ -239,7 +254,7 @@ template <int D> class SphRhs final : public OdeSystem {
   Real max_step(Real, const Real* y, Real c) const {
     Real v_max = 0.0;
     const Index M = layout_.n_moving;
-#pragma omp parallel for schedule(static) reduction(max : v_max)
+#pragma omp parallel for schedule(static) reduction(max : v_max) if (worth_a_team(std::size_t(D * M)))
     for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
     const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
     return limits_.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
@@ -426,12 +441,13 @@ template <int D> class SphRhs final : public OdeSystem {
   }
 
   /// Finds the largest acceleration (for the force step limit) and stops a diverging run.
-  void check_rates(const Real* ydot) {
+  void check_rates(const Real* ydot, Index begin) {
     Real a_max = 0.0;
     bool finite = true;
     const Index M = layout_.n_moving;
-#pragma omp parallel for schedule(static) reduction(max : a_max) reduction(&& : finite)
-    for (Index i = 0; i < M; ++i) {
+#pragma omp parallel for schedule(static) reduction(max : a_max) reduction(&& : finite) \
+    if (worth_a_team(std::size_t((D + 1) * (M - begin))))
+    for (Index i = begin; i < M; ++i) {
       const Real a = layout_.velocity(ydot, i).norm();
       finite = finite && std::isfinite(a) && std::isfinite(ydot[layout_.density_offset() + i]);
       a_max = std::max(a_max, a);

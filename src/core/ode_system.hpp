@@ -3,10 +3,23 @@
 // rhs/ implements it, integrators/ drive it; neither knows the other.
 #include <cstddef>
 #include <stdexcept>
+#include <vector>
 
+#include "src/core/parallel.hpp"
 #include "src/core/types.hpp"
 
 namespace sphfsi {
+
+/// The components [begin, end) of a state vector.
+struct ComponentRange {
+  std::size_t begin, end;
+};
+using ComponentRanges = std::vector<ComponentRange>;
+inline std::size_t component_count(const ComponentRanges& part) {
+  std::size_t n = 0;
+  for (const ComponentRange& range : part) n += range.end - range.begin;
+  return n;
+}
 
 class OdeSystem {
  public:
@@ -29,14 +42,23 @@ class OdeSystem {
   virtual void rhs_fast(Real /*t*/, const Real* /*y*/, Real* /*ydot*/) { throw std::logic_error("no multi-rate split"); }
   /// The largest step the slow part's stability limits allow (the fast part sub-stepped).
   virtual Real max_slow_step(Real t, const Real* y) { return max_stable_step(t, y); }
+  /// The components the fast part changes, in increasing order: rhs_fast() reads y and writes
+  /// ydot on these alone, and its rates are zero on the others, so a multi-rate integrator may
+  /// sub-step these alone and advance the rest with the slow rate. By default all of y.
+  virtual ComponentRanges fast_components() const { return {{0, size()}}; }
 
-  /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate, where the system may apply
-  /// a semi-implicit update to some fields (METHOD Eq. 28) ...
-  virtual void increment(const Real* y0, Real dt, const Real* rate, Real* y_out) {
-    const std::size_t n = size();
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) y_out[k] = y0[k] + dt * rate[k];
+  /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate on the components in `part`
+  /// (the others of y_out are left as they are), where the system may apply a semi-implicit
+  /// update to some fields (METHOD Eq. 28) ...
+  virtual void increment(const Real* y0, Real dt, const Real* rate, Real* y_out, const ComponentRanges& part) {
+#pragma omp parallel if (worth_a_team(component_count(part)))
+    for (const ComponentRange& range : part) {
+#pragma omp for schedule(static) nowait
+      for (std::size_t k = range.begin; k < range.end; ++k) y_out[k] = y0[k] + dt * rate[k];
+    }
   }
+  /// All of y, as one range.
+  ComponentRanges all_components() const { return {{0, size()}}; }
   /// ... and replace fields that are recomputed from the others after each stage (density
   /// summation, METHOD Eq. 17).
   virtual void finish_stage(Real /*t*/, Real* /*y*/) {}

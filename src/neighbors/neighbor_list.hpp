@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "src/core/parallel.hpp"
 #include "src/neighbors/cell_list.hpp"
 
 namespace sphfsi {
@@ -25,9 +26,11 @@ template <int D> class NeighborList {
   /// to the constructor must be at least twice the largest h). The vector must outlive the list.
   void use_pair_cutoffs(const std::vector<Real>& smoothing_length) { smoothing_length_ = &smoothing_length; }
 
-  /// Rebuilds the list when needed; returns true if it did. Particles [0, n_moving) move.
-  bool update(const std::vector<Vec<D>>& r, Index n_moving) {
-    if (!needs_rebuild(r, n_moving)) return false;
+  /// Rebuilds the list when needed; returns true if it did. Particles [0, n_moving) move; only
+  /// those from moved_begin on have moved since the last update (a multi-rate integrator's
+  /// sub-steps move the solid alone), so only they are checked.
+  bool update(const std::vector<Vec<D>>& r, Index n_moving, Index moved_begin = 0) {
+    if (!needs_rebuild(r, n_moving, moved_begin)) return false;
     build(r, n_moving);
     return true;
   }
@@ -83,13 +86,13 @@ template <int D> class NeighborList {
   long builds() const { return builds_; }
 
  private:
-  bool needs_rebuild(const std::vector<Vec<D>>& r, Index n_moving) const {
+  bool needs_rebuild(const std::vector<Vec<D>>& r, Index n_moving, Index moved_begin) const {
     if (builds_ == 0 || Index(built_at_.size()) != n_moving || start_.size() != r.size() + 1)
       return true;
     const Real limit2 = sq(0.5 * skin_);
     bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved)
-    for (Index i = 0; i < n_moving; ++i)
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (worth_a_team(std::size_t(2 * D * (n_moving - moved_begin))))
+    for (Index i = moved_begin; i < n_moving; ++i)
       // A NaN displacement also forces a rebuild, whose domain check then reports it.
       if (!((r[i] - built_at_[i]).squaredNorm() <= limit2)) moved = true;
     return moved;

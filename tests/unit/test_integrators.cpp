@@ -53,7 +53,11 @@ double observed_order(const std::string& spec, double dt) {
 /// from a reference run at a tiny single-rate step.
 struct SplitOscillators final : OdeSystem {
   double w_fast = 50.0, w_slow = 1.0, k = 0.5;
+  bool declares_fast_components = false;  // else the default: all of y sub-stepped
   std::size_t size() const override { return 4; }  // (x_fast, v_fast, x_slow, v_slow)
+  ComponentRanges fast_components() const override {
+    return declares_fast_components ? ComponentRanges{{0, 2}} : all_components();
+  }
   void rhs(Real t, const Real* y, Real* ydot) override {
     Real f[4], s[4];
     rhs_fast(t, y, f);
@@ -72,8 +76,9 @@ struct SplitOscillators final : OdeSystem {
   void component_scales(Real* s) const override { s[0] = s[2] = 1.0, s[1] = w_fast, s[3] = w_slow; }
 };
 
-std::vector<Real> split_run(double dt, int substeps, double t_end = 1.0) {
+std::vector<Real> split_run(double dt, int substeps, double t_end = 1.0, bool declares_fast_components = false) {
   SplitOscillators ode;
+  ode.declares_fast_components = declares_fast_components;
   auto integrator = make_integrator({"pc", dt, substeps});
   std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
   integrator->initialize(ode, 0.0, y.data());
@@ -100,6 +105,10 @@ TEST_CASE("multi-rate pc: stable beyond the fast limit, second order in the slow
   CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.3));
   // substeps = 0: as many as the fast limit needs (ceil(0.1 / 0.01) = 10), the same answer.
   CHECK(distance(split_run(0.1, 0), split_run(0.1, 10)) == 0.0);
+  // Sub-stepping only the fast part's components, the slow oscillator taking the held slow
+  // rate's increments alone, is the same computation to the last bit.
+  CHECK(split_run(0.1, 10, 1.0, true) == split_run(0.1, 10, 1.0, false));
+  CHECK(split_run(0.05, 3, 1.0, true) == split_run(0.05, 3, 1.0, false));
 }
 
 TEST_CASE("predictor-corrector is second order", "[integrator]") {
