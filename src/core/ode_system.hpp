@@ -45,7 +45,9 @@ class OdeSystem {
   /// The components the fast part changes, in increasing order: rhs_fast() reads y and writes
   /// ydot on these alone, and its rates are zero on the others, so a multi-rate integrator may
   /// sub-step these alone and advance the rest with the slow rate. By default all of y.
-  virtual ComponentRanges fast_components() const { return {{0, size()}}; }
+  virtual ComponentRanges fast_components() const { return all_components(); }
+  /// All of y, as one range.
+  ComponentRanges all_components() const { return {{0, size()}}; }
 
   /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate on the components in `part`
   /// (the others of y_out are left as they are), where the system may apply a semi-implicit
@@ -57,8 +59,6 @@ class OdeSystem {
       for (std::size_t k = range.begin; k < range.end; ++k) y_out[k] = y0[k] + dt * rate[k];
     }
   }
-  /// All of y, as one range.
-  ComponentRanges all_components() const { return {{0, size()}}; }
   /// ... and replace fields that are recomputed from the others after each stage (density
   /// summation, METHOD Eq. 17).
   virtual void finish_stage(Real /*t*/, Real* /*y*/) {}
