@@ -41,11 +41,7 @@ void PredictorCorrector::evaluate_start() {
 }
 
 void PredictorCorrector::sum_parts(const ComponentRanges& part) {
-#pragma omp parallel if (worth_a_team(component_count(part)))
-  for (const ComponentRange& range : part) {
-#pragma omp for schedule(static) nowait
-    for (std::size_t k = range.begin; k < range.end; ++k) rate_[k] = slow_[k] + fast_[k];
-  }
+  for_each_component(part, [&](std::size_t k) { rate_[k] = slow_[k] + fast_[k]; });
 }
 
 void PredictorCorrector::multirate_step(double dt, int m) {

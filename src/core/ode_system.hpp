@@ -20,6 +20,14 @@ inline std::size_t component_count(const ComponentRanges& part) {
   for (const ComponentRange& range : part) n += range.end - range.begin;
   return n;
 }
+/// f(k) for every component k of the part, on a team of threads when the part is worth one.
+template <class F> void for_each_component(const ComponentRanges& part, F f) {
+#pragma omp parallel if (worth_a_team(component_count(part)))
+  for (const ComponentRange& range : part) {
+#pragma omp for schedule(static) nowait
+    for (std::size_t k = range.begin; k < range.end; ++k) f(k);
+  }
+}
 
 class OdeSystem {
  public:
@@ -53,11 +61,7 @@ class OdeSystem {
   /// (the others of y_out are left as they are), where the system may apply a semi-implicit
   /// update to some fields (METHOD Eq. 28) ...
   virtual void increment(const Real* y0, Real dt, const Real* rate, Real* y_out, const ComponentRanges& part) {
-#pragma omp parallel if (worth_a_team(component_count(part)))
-    for (const ComponentRange& range : part) {
-#pragma omp for schedule(static) nowait
-      for (std::size_t k = range.begin; k < range.end; ++k) y_out[k] = y0[k] + dt * rate[k];
-    }
+    for_each_component(part, [&](std::size_t k) { y_out[k] = y0[k] + dt * rate[k]; });
   }
   /// ... and replace fields that are recomputed from the others after each stage (density
   /// summation, METHOD Eq. 17).
