@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rhs/pair_geometry.hpp"
+#include "src/core/parallel.hpp"
 #include "src/neighbors/neighbor_list.hpp"
 
 namespace sphfsi {
@@ -62,6 +63,21 @@ struct NeighborRange {
   bool everything() const { return begin <= 0 && end == std::numeric_limits<Index>::max(); }
 };
 
+/// Where block k of n of particles [begin, end) starts: the first particle at or past k/n of
+/// the listed pairs of the range.
+template <int D> Index pair_balanced_split(const NeighborList<D>& neighbors, Index begin, Index end, int k, int n) {
+  if (k >= n) return end;
+  const Index* first = neighbors.begin(begin);
+  const std::ptrdiff_t target = (neighbors.begin(end) - first) * k / n;
+  Index lo = begin, hi = end;  // the first i in [begin, end) with begin(i) - first >= target
+  while (lo < hi) {
+    const Index mid = lo + (hi - lo) / 2;
+    if (neighbors.begin(mid) - first < target) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 /// Two loops per particle: the first computes the geometry of every neighbour inside the
 /// support into a small buffer, two neighbours a step (independent iterations, and no branch on
@@ -78,10 +94,18 @@ template <int D, class Smoothing, class Store, class... Terms>
   // Local copies: the compiler then knows nothing in the loop writes to them.
   const Smoothing kernel = kernel_in;
   const ParticleFields<D> f = f_in;
-  // Dynamic chunks: particles differ in neighbour count (walls far from water have none);
-  // each i is computed alone, so the schedule does not change the results.
-#pragma omp parallel for schedule(dynamic, 128)
-  for (Index i = begin; i < end; ++i) {
+  // Each thread starts on its own contiguous block with about equal numbers of listed pairs
+  // (particles differ in neighbour count; walls far from water have none): close to the block
+  // the unpacking's static loops had it write, so it reads its particles' fields from its own
+  // core's cache. Then it helps with the other blocks (BlockSchedule). 1.1-1.15x on two threads
+  // against dynamic chunks of 128, which scattered each thread over the whole range
+  // (docs/performance.md, eleventh round). Each i is computed alone, so the sharing does not
+  // change the results.
+  const int threads = omp_get_max_threads();
+  BlockSchedule schedule(threads, [&](int t) { return pair_balanced_split(neighbors, begin, end, t, threads); }, 64);
+#pragma omp parallel
+  schedule.run([&](std::int64_t particle) {
+    const Index i = Index(particle);
     const Vec<D> r_i = f.r[i];
     const Real rho_i = f.rho[i];
     const Index* first = neighbors.begin(i);
@@ -137,7 +161,7 @@ template <int D, class Smoothing, class Store, class... Terms>
     };
     (finish(terms), ...);
     store(i, f, acc);
-  }
+  });
 }
 
 /// One fused sweep over a range of particles with a fixed set of terms, behind a virtual call

@@ -1,5 +1,8 @@
 // SPH operators on lattices and random clouds: linear fields, invariants, the EOS.
 #include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <atomic>
 #include <random>
 
 #include "rhs/pair_loop.hpp"
@@ -155,6 +158,55 @@ TEST_CASE("a pass over a neighbour range sums exactly the pairs in it, as a brut
       CHECK(sum[i] == Approx(expected).epsilon(1e-12).margin(1e-300));
     }
   }
+}
+
+TEST_CASE("the pair loop's thread blocks tile a range and share its listed pairs about equally", "[sph]") {
+  // A cloud whose neighbour counts vary (denser to the right), so equal particle counts would
+  // not give equal pair counts.
+  std::mt19937 gen(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ParticleSet<2> P;
+  for (int k = 0; k < 2000; ++k) P.add(Vec<2>(std::sqrt(u(gen)), u(gen)), 1.0, 1000.0, Kind::fluid, 0);
+  const Index n = P.size();
+  NeighborList<2> list(Vec<2>::Zero(), Vec<2>::Ones(), 0.06, 0.0);
+  list.update(P.position, n);
+  Index most = 0, fewest = n;  // neighbour counts
+  for (Index i = 0; i < n; ++i) most = std::max(most, list.count(i)), fewest = std::min(fewest, list.count(i));
+  REQUIRE(2 * fewest < most);
+  for (const auto& [begin, end] : {std::pair<Index, Index>{0, n}, {300, 1700}, {5, 6}, {7, 7}})
+    for (int threads : {1, 2, 3, 7}) {
+      const auto pairs = [&](Index a, Index b) { return double(list.begin(b) - list.begin(a)); };
+      CHECK(pair_balanced_split(list, begin, end, 0, threads) == begin);
+      CHECK(pair_balanced_split(list, begin, end, threads, threads) == end);
+      for (int k = 0; k < threads; ++k) {
+        const Index from = pair_balanced_split(list, begin, end, k, threads);
+        const Index to = pair_balanced_split(list, begin, end, k + 1, threads);
+        CHECK(from <= to);
+        // Each split overshoots its share by less than one particle's pairs.
+        CHECK(std::abs(pairs(from, to) - pairs(begin, end) / threads) <= double(most) + 1.0);
+      }
+    }
+}
+
+TEST_CASE("the block schedule runs every index once, whatever the threads and blocks", "[sph]") {
+  const int before = omp_get_max_threads();
+  for (int threads : {1, 2, 3})
+    for (int blocks : {1, 2, 5})
+      for (std::int64_t chunk : {1, 7, 64}) {
+        omp_set_num_threads(threads);
+        const std::int64_t first = 3, last = 1000;
+        // Uneven blocks, one of them empty.
+        auto split = [&](int t) { return t == 0 ? first : t == blocks ? last : std::min(last, first + 50 * t * t); };
+        BlockSchedule schedule(blocks, split, chunk);
+        std::vector<std::atomic<int>> runs(static_cast<std::size_t>(last));
+#pragma omp parallel
+        schedule.run([&](std::int64_t i) { runs[std::size_t(i)]++; });
+        for (std::int64_t i = 0; i < last; ++i) {
+          const int count = runs[std::size_t(i)];
+          REQUIRE(count == (i >= first ? 1 : 0));
+        }
+      }
+  omp_set_num_threads(before);
 }
 
 TEST_CASE("pair forces conserve linear momentum (2D), also with variable smoothing lengths", "[sph]") { momentum_test<2>(); }
