@@ -195,8 +195,8 @@ TEST_CASE("the block schedule runs every index once, whatever the threads and bl
       for (std::int64_t chunk : {1, 7, 64}) {
         omp_set_num_threads(threads);
         const std::int64_t first = 3, last = 1000;
-        // Uneven blocks, one of them empty.
-        auto split = [&](int t) { return t == 0 ? first : t == blocks ? last : std::min(last, first + 50 * t * t); };
+        // Uneven blocks, the first one empty when there are several.
+        auto split = [&](int t) { return t == blocks ? last : t <= 1 ? first : std::min(last, first + 50 * t * t); };
         BlockSchedule schedule(blocks, split, chunk);
         std::vector<std::atomic<int>> runs(static_cast<std::size_t>(last));
 #pragma omp parallel
