@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <ranges>
 #include <tuple>
 #include <vector>
 
@@ -66,16 +67,12 @@ struct NeighborRange {
 /// Where block k of n of particles [begin, end) starts: the first particle at or past k/n of
 /// the listed pairs of the range.
 template <int D> Index pair_balanced_split(const NeighborList<D>& neighbors, Index begin, Index end, int k, int n) {
-  if (k >= n) return end;
+  if (k >= n) return end;  // not the first particle past all pairs: trailing ones may have none
   const Index* first = neighbors.begin(begin);
   const std::ptrdiff_t target = (neighbors.begin(end) - first) * k / n;
-  Index lo = begin, hi = end;  // the first i in [begin, end) with begin(i) - first >= target
-  while (lo < hi) {
-    const Index mid = lo + (hi - lo) / 2;
-    if (neighbors.begin(mid) - first < target) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo;
+  const auto particles = std::views::iota(begin, end);
+  const auto split = std::ranges::partition_point(particles, [&](Index i) { return neighbors.begin(i) - first < target; });
+  return begin + Index(split - particles.begin());
 }
 
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.

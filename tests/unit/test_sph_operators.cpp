@@ -161,12 +161,15 @@ TEST_CASE("a pass over a neighbour range sums exactly the pairs in it, as a brut
 }
 
 TEST_CASE("the pair loop's thread blocks tile a range and share its listed pairs about equally", "[sph]") {
-  // A cloud whose neighbour counts vary (denser to the right), so equal particle counts would
-  // not give equal pair counts.
+  // A cloud denser to the right, stored from left to right: neighbour counts grow with the
+  // index, so equal particle counts would not give equal pair counts.
   std::mt19937 gen(9);
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> x(2000);
+  for (double& xk : x) xk = std::sqrt(u(gen));
+  std::sort(x.begin(), x.end());
   ParticleSet<2> P;
-  for (int k = 0; k < 2000; ++k) P.add(Vec<2>(std::sqrt(u(gen)), u(gen)), 1.0, 1000.0, Kind::fluid, 0);
+  for (double xk : x) P.add(Vec<2>(xk, u(gen)), 1.0, 1000.0, Kind::fluid, 0);
   const Index n = P.size();
   NeighborList<2> list(Vec<2>::Zero(), Vec<2>::Ones(), 0.06, 0.0);
   list.update(P.position, n);
