@@ -120,7 +120,7 @@ bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
       }
       const double dt = t_next - t_;
       if (multirate()) {
-        const int m = substeps_ > 0 ? substeps_ : std::max(1, int(std::ceil(dt / system_->max_stable_step(t_, y_) - 1e-9)));
+        const int m = substeps_ > 0 ? substeps_ : std::max(1, int(std::ceil(dt / system_->max_fast_step(t_, y_) - 1e-9)));
         multirate_step(dt, m);
       } else {
         step(dt);

@@ -152,11 +152,13 @@ template <int D> class SphRhs final : public OdeSystem {
     end_evaluation(ydot, start);
   }
   /// The slow part's limit: the fluid's sound speed in place of the solid's waves.
-  Real max_slow_step(Real t, const Real* y) override {
-    return max_step(t, y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed());
+  Real max_slow_step(Real, const Real* y) override {
+    return max_step(y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed(), limits_);
   }
 
-  Real max_stable_step(Real t, const Real* y) override { return max_step(t, y, signal_speed()); }
+  Real max_stable_step(Real, const Real* y) override { return max_step(y, signal_speed(), limits_); }
+  /// The solid's sub-step, at its own CFL number (the fluid's forces are held over it).
+  Real max_fast_step(Real, const Real* y) override { return max_step(y, signal_speed(), substep_limits_); }
 
   /// The fastest wave of the scene: the fluid's sound speed or the solid's P wave.
   Real signal_speed() const {
@@ -251,13 +253,13 @@ template <int D> class SphRhs final : public OdeSystem {
   }
 
   /// The explicit limits (METHOD §5a) for waves of speed c, from the rates of the last evaluation.
-  Real max_step(Real, const Real* y, Real c) const {
+  Real max_step(const Real* y, Real c, const StepLimits& limits) const {
     Real v_max = 0.0;
     const Index M = layout_.n_moving;
 #pragma omp parallel for schedule(static) reduction(max : v_max) if (worth_a_team(std::size_t(D * M)))
     for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
     const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
-    return limits_.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
+    return limits.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
   }
 
   template <class Kernel> void choose_smoothing() {
@@ -466,7 +468,7 @@ template <int D> class SphRhs final : public OdeSystem {
   std::vector<char> on_interface_;
   EquationOfState eos_, solid_eos_;
   FreeSurface free_surface_;
-  StepLimits limits_;
+  StepLimits limits_, substep_limits_;
   std::vector<Vec<D>> position_, velocity_;
   std::vector<Real> pressure_, volume_, p_over_rho2_;
   std::vector<Mat<D>> deviatoric_, stress_over_rho2_, artificial_stress_;
@@ -537,6 +539,7 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
   target_.strain_term = strain_term_.data();
   target_.spin = spin_.data();
   limits_.cfl = scene.options.cfl;
+  substep_limits_.cfl = scene.options.substep_cfl;
   if (scene.options.kernel == KernelKind::wendland_c2)
     choose_smoothing<WendlandC2<D>>();
   else

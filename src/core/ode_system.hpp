@@ -50,6 +50,8 @@ class OdeSystem {
   virtual void rhs_fast(Real /*t*/, const Real* /*y*/, Real* /*ydot*/) { throw std::logic_error("no multi-rate split"); }
   /// The largest step the slow part's stability limits allow (the fast part sub-stepped).
   virtual Real max_slow_step(Real t, const Real* y) { return max_stable_step(t, y); }
+  /// The largest sub-step of the fast part alone (how many sub-steps a slow step needs).
+  virtual Real max_fast_step(Real t, const Real* y) { return max_stable_step(t, y); }
   /// The components the fast part changes, in increasing order: rhs_fast() reads y and writes
   /// ydot on these alone, and its rates are zero on the others, so a multi-rate integrator may
   /// sub-step these alone and advance the rest with the slow rate. By default all of y.

@@ -93,6 +93,7 @@ struct SphOptions {
   Real free_surface_threshold = 0.93;   // rho < threshold * rho0  =>  P = 0
   Real neighbor_skin = 0.0;             // Verlet skin [m]
   Real cfl = 0.2;                       // C_cfl of the step limits (§5a)
+  Real substep_cfl = 0.35;              // C_cfl of the multi-rate pc's solid sub-steps
 };
 
 template <int D> struct ProbeContext;

@@ -192,6 +192,23 @@ TEST_CASE("particles that clump stop the run with a divergence error", "[rhs]") 
   CHECK_THAT(message, Catch::Contains("particles clumped"));
 }
 
+TEST_CASE("multi-rate step limits: the slow step at the fluid's sound speed, the sub-step at substep_cfl", "[fsi]") {
+  Scene<2> s = fluid_beside_solid(17, true, false);
+  s.options.cfl = 0.2;
+  s.options.substep_cfl = 0.35;
+  SphRhs<2> rhs(s);
+  std::vector<Real> y(rhs.size()), ydot(rhs.size());
+  rhs.initial_state(y.data());
+  rhs.rhs(0.0, y.data(), ydot.data());
+  Real v_max = 0.0;
+  for (Index i = 0; i < s.n_moving; ++i) v_max = std::max(v_max, rhs.layout().velocity(y.data(), i).norm());
+  // No gravity, moderate velocities: the CFL term binds in all three (METHOD §5a).
+  const Real h = s.options.smoothing_length, c_solid = s.solid.wave_speed();
+  CHECK(rhs.max_stable_step(0.0, y.data()) == Approx(0.2 * h / (c_solid + v_max)).epsilon(1e-12));
+  CHECK(rhs.max_fast_step(0.0, y.data()) == Approx(0.35 * h / (c_solid + v_max)).epsilon(1e-12));
+  CHECK(rhs.max_slow_step(0.0, y.data()) == Approx(0.2 * h / (s.fluid.sound_speed + v_max)).epsilon(1e-12));
+}
+
 TEST_CASE("multi-rate split: slow + fast parts add up to the whole right-hand side", "[fsi]") {
   const Scene<2> s = fluid_beside_solid(13, true, false);
   SphRhs<2> rhs(s);

@@ -73,6 +73,8 @@ struct SplitOscillators final : OdeSystem {
   }
   Real max_stable_step(Real, const Real*) override { return 0.5 / w_fast; }
   Real max_slow_step(Real, const Real*) override { return 0.5 / w_slow; }
+  // The sub-step limit differs from the whole system's, so a test can tell which one counts.
+  Real max_fast_step(Real, const Real*) override { return 0.4 / w_fast; }
   void component_scales(Real* s) const override { s[0] = s[2] = 1.0, s[1] = w_fast, s[3] = w_slow; }
 };
 
@@ -103,8 +105,10 @@ TEST_CASE("multi-rate pc: stable beyond the fast limit, second order in the slow
   const double e1 = distance(split_run(0.1, 100), exact), e2 = distance(split_run(0.05, 50), exact);
   CHECK(e1 < 1e-2);
   CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.3));
-  // substeps = 0: as many as the fast limit needs (ceil(0.1 / 0.01) = 10), the same answer.
-  CHECK(distance(split_run(0.1, 0), split_run(0.1, 10)) == 0.0);
+  // substeps = 0: as many as the fast part's sub-step limit needs (ceil(0.1 / 0.008) = 13, not
+  // the whole system's ceil(0.1 / 0.01) = 10), the same answer.
+  CHECK(distance(split_run(0.1, 0), split_run(0.1, 13)) == 0.0);
+  CHECK(distance(split_run(0.1, 0), split_run(0.1, 10)) > 0.0);
   // Sub-stepping only the fast part's components, the slow oscillator taking the held slow
   // rate's increments alone, is the same computation to the last bit.
   CHECK(split_run(0.1, 10, 1.0, true) == split_run(0.1, 10, 1.0, false));
