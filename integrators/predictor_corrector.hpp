@@ -15,9 +15,10 @@ namespace sphfsi {
 /// the same predictor-corrector over m sub-steps of dt/m (the classic solid sub-cycling):
 ///   y_half = y_n + dt/2 (f_s + f_f)(y_n);   z' = f_s(y_half) + f_f(z), z(t_n) = y_n -> y_{n+1}.
 /// Second order; 2 slow and 2m fast evaluations a step. dt is then the slow part's limit (or the
-/// fixed step), and m given or, with substeps = 0, ceil(dt / the full system's limit). Only the
-/// fast part's components (OdeSystem::fast_components) are sub-stepped with their sub-stages;
-/// the others take the m sub-steps' increments of the held slow rate alone.
+/// fixed step), and m given or, with substeps = 0, ceil(dt / the fast part's sub-step limit,
+/// OdeSystem::max_fast_step). Only the fast part's components (OdeSystem::fast_components) are
+/// sub-stepped with their sub-stages; the others take the m sub-steps' increments of the held
+/// slow rate alone.
 class PredictorCorrector final : public Integrator {
  public:
   explicit PredictorCorrector(double fixed_step, int substeps = 1) : fixed_step_(fixed_step), substeps_(substeps) {}
