@@ -150,12 +150,15 @@ bool Parameters::get_bool(const std::string& name) const { return entry(name).nu
 const std::string& Parameters::get_text(const std::string& name) const { return entry(name).text; }
 
 std::string Parameters::value_string(const Entry& e) const {
-  std::ostringstream s;
   switch (e.type) {
     case Type::real_or_auto:
       if (e.text == "auto") return "auto";
       [[fallthrough]];
-    case Type::real: s.precision(17); s << e.number; return s.str();
+    case Type::real: {
+      // The shortest text that reads back as the same double: 0.2, not 0.20000000000000001.
+      char text[32];
+      return std::string(text, std::to_chars(text, text + sizeof text, e.number).ptr);
+    }
     case Type::integer: return std::to_string(long(e.number));
     case Type::boolean: return e.number != 0.0 ? "true" : "false";
     case Type::text: return e.text;

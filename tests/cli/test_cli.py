@@ -323,6 +323,9 @@ class Commands(unittest.TestCase):
             self.assertIn(name, c.stdout)
         p = run("cases", "--parameters")
         self.assertIn("frame_interval", p.stdout)
+        # Defaults as one would type them (the shortest text that reads back exactly).
+        self.assertIn("    cfl = 0.2  ", p.stdout)
+        self.assertIn("    dx = 0.004 [m]  ", p.stdout)
 
     def test_no_command(self):
         self.assertEqual(run().returncode, 2)
