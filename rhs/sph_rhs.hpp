@@ -539,6 +539,7 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
   target_.strain_term = strain_term_.data();
   target_.spin = spin_.data();
   limits_.cfl = scene.options.cfl;
+  substep_limits_ = limits_;  // the same limits but for the CFL number
   substep_limits_.cfl = scene.options.substep_cfl;
   if (scene.options.kernel == KernelKind::wendland_c2)
     choose_smoothing<WendlandC2<D>>();
