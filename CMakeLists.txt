@@ -51,6 +51,7 @@ add_library(sphfsi_lib STATIC
   src/io/reference_data.cpp
   integrators/predictor_corrector.cpp
   integrators/arkode_erk.cpp
+  integrators/arkode_mri.cpp
   integrators/threaded_nvector.cpp
   integrators/integrator_factory.cpp
   integrators/integrator_state.cpp

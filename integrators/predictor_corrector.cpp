@@ -18,15 +18,7 @@ void PredictorCorrector::initialize(OdeSystem& system, double t0, Real* y) {
     slow_.assign(system.size(), 0.0);
     fast_.assign(system.size(), 0.0);
     fast_part_ = system.fast_components();
-    slow_part_.clear();
-    std::size_t next = 0;  // the gaps between the fast ranges
-    for (const ComponentRange& range : fast_part_) {
-      if (range.begin < next || range.end < range.begin || range.end > system.size())
-        throw std::logic_error("fast components must be increasing ranges inside the state");
-      if (range.begin > next) slow_part_.push_back({next, range.begin});
-      next = range.end;
-    }
-    if (next < system.size()) slow_part_.push_back({next, system.size()});
+    slow_part_ = complement(fast_part_, system.size());
   }
 }
 

@@ -109,6 +109,32 @@ realtype minimum(N_Vector x) {
   return -largest(length(x), [=](Length k) { return -xd[k]; });
 }
 
+/// z = sum_i c_i X_i in one pass over the components, each rounded as SUNDIALS' fallback without
+/// this operation rounds it (z = c_0 X_0, then z = c_i X_i + z per further vector), so results
+/// are unchanged while the stages of an ERK or MRI step take one pass in place of one per vector.
+int linear_combination(int nvec, realtype* c, N_Vector* X, N_Vector z) {
+  for (int i = 1; i < nvec; ++i)
+    if (X[i] == z) {  // a later vector is z itself: its partial sums, so the passes in turn
+      scale(c[0], X[0], z);
+      for (int v = 1; v < nvec; ++v) linear_sum(c[v], X[v], 1.0, z, z);
+      return 0;
+    }
+  constexpr int most = 16;
+  const realtype* x[most];
+  if (nvec > most) {
+    linear_combination(most, c, X, z);  // the first vectors, then the rest added to them
+    for (int v = most; v < nvec; ++v) linear_sum(c[v], X[v], 1.0, z, z);
+    return 0;
+  }
+  for (int i = 0; i < nvec; ++i) x[i] = data(X[i]);
+  each(z, [&](Length k) {
+    realtype s = c[0] * x[0][k];
+    for (int i = 1; i < nvec; ++i) s = c[i] * x[i][k] + s;
+    return s;
+  });
+  return 0;
+}
+
 }  // namespace
 
 void use_threaded_operations(N_Vector v) {
@@ -127,6 +153,7 @@ void use_threaded_operations(N_Vector v) {
   ops->nvmaxnormlocal = max_norm;
   ops->nvmin = minimum;
   ops->nvminlocal = minimum;
+  ops->nvlinearcombination = linear_combination;
 }
 
 }  // namespace sphfsi

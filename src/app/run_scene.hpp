@@ -62,12 +62,15 @@ template <int D> int run_scene(const RunSetup& setup) {
   IntegratorSettings settings;
   settings.spec = p.get_text("integrator");
   settings.fixed_step = p.get_real_or_auto("dt").value_or(0.0);
-  // Sub-cycling is the predictor-corrector's: an ERK run ignores a case's default, not a request.
-  settings.substeps = settings.spec == "pc" || p.changed("substeps") ? int(p.get_integer("substeps")) : 1;
+  // Sub-cycling is the multi-rate integrators': an ERK run ignores a case's default, not a request.
+  // An MRI run counts its fast steps per stage interval, so a case's pc default does not carry
+  // over: unless given, they follow from substep_cfl.
+  const bool mri = settings.spec.rfind("mri:", 0) == 0;
+  settings.substeps = settings.spec == "pc" || p.changed("substeps") ? int(p.get_integer("substeps")) : mri ? 0 : 1;
   settings.rtol = p.get_real("rtol");
   settings.atol = p.get_real("atol");
-  if (settings.substeps != 1 && !(settings.spec == "pc" && scene.has_fluid() && scene.has_solid()))
-    throw InputError("substeps (multi-rate) needs the pc integrator and a scene with fluid and solid");
+  if ((settings.substeps != 1 || mri) && !((settings.spec == "pc" || mri) && scene.has_fluid() && scene.has_solid()))
+    throw InputError("substeps (multi-rate) and the mri integrators need pc or mri and a scene with fluid and solid");
   if (scene.has(Term::density_summation) && settings.spec != "pc")
     throw InputError("density = summation works with the pc integrator only");
   auto integrator = make_integrator(settings);

@@ -20,6 +20,19 @@ inline std::size_t component_count(const ComponentRanges& part) {
   for (const ComponentRange& range : part) n += range.end - range.begin;
   return n;
 }
+/// The components of a state of n values outside `part` (increasing ranges inside it).
+inline ComponentRanges complement(const ComponentRanges& part, std::size_t n) {
+  ComponentRanges gaps;
+  std::size_t next = 0;
+  for (const ComponentRange& range : part) {
+    if (range.begin < next || range.end < range.begin || range.end > n)
+      throw std::logic_error("component ranges must be increasing ranges inside the state");
+    if (range.begin > next) gaps.push_back({next, range.begin});
+    next = range.end;
+  }
+  if (next < n) gaps.push_back({next, n});
+  return gaps;
+}
 /// f(k) for every component k of the part, on a team of threads when the part is worth one.
 template <class F> void for_each_component(const ComponentRanges& part, F f) {
 #pragma omp parallel if (worth_a_team(component_count(part)))

@@ -78,13 +78,15 @@ struct SplitOscillators final : OdeSystem {
   void component_scales(Real* s) const override { s[0] = s[2] = 1.0, s[1] = w_fast, s[3] = w_slow; }
 };
 
-std::vector<Real> split_run(double dt, int substeps, double t_end = 1.0, bool declares_fast_components = false) {
+std::vector<Real> split_run(double dt, int substeps, double t_end = 1.0, bool declares_fast_components = false,
+                            const std::string& spec = "pc", IntegratorStats* stats = nullptr) {
   SplitOscillators ode;
   ode.declares_fast_components = declares_fast_components;
-  auto integrator = make_integrator({"pc", dt, substeps});
+  auto integrator = make_integrator({spec, dt, substeps});
   std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
   integrator->initialize(ode, 0.0, y.data());
   integrator->advance_to(t_end);
+  if (stats) *stats = integrator->stats();
   return y;
 }
 
@@ -113,6 +115,55 @@ TEST_CASE("multi-rate pc: stable beyond the fast limit, second order in the slow
   // rate's increments alone, is the same computation to the last bit.
   CHECK(split_run(0.1, 10, 1.0, true) == split_run(0.1, 10, 1.0, false));
   CHECK(split_run(0.05, 3, 1.0, true) == split_run(0.05, 3, 1.0, false));
+}
+
+TEST_CASE("MRI: stable beyond the fast limit, its coupling's order in the slow step", "[integrator]") {
+  const auto exact = split_run(1e-5, 1);
+  for (const auto& [coupling, q] : {std::pair{"ARKODE_MIS_KW3", 3}, {"ARKODE_MRI_GARK_ERK33a", 3}, {"ARKODE_MRI_GARK_ERK45a", 4}}) {
+    INFO(coupling);
+    const std::string spec = std::string("mri:") + coupling;
+    // A slow step of 0.1, 5 times the fast part's stability limit (2 / w_fast), is stable, and
+    // from 0.05 to 0.025 the error falls as dt^q, the slow part's order (the fast steps a fixed
+    // fraction of the slow one: 10 per stage interval).
+    IntegratorStats st;
+    CHECK(distance(split_run(0.1, 10, 1.0, true, spec, &st), exact) < 1e-3);
+    const double e1 = distance(split_run(0.05, 10, 1.0, true, spec), exact);
+    const double e2 = distance(split_run(0.025, 10, 1.0, true, spec), exact);
+    CHECK(std::log2(e1 / e2) == Approx(q).margin(0.2));
+    // The fast part's evaluations: 10 fast steps in each of the coupling's stage intervals, a
+    // stage per evaluation, and at most one more a slow step and one at the start: MRIStep's
+    // rate of the whole system at a step's start (ARK_FULLRHS_START).
+    const long intervals = q == 3 ? 3 : 5, inner_stages = q == 3 ? 3 : 4;  // Zonneveld's fifth stage left out
+    CHECK(st.steps == 10);
+    CHECK(st.fast_evaluations >= st.steps * intervals * 10 * inner_stages);
+    CHECK(st.fast_evaluations <= st.steps * (intervals * 10 * inner_stages + 1) + 1);
+    // The same whether the fast part's rate is zero off its components by itself (all of y
+    // declared fast) or the integrator sets it so (its components declared).
+    CHECK(distance(split_run(0.1, 10, 1.0, true, spec), split_run(0.1, 10, 1.0, false, spec)) < 1e-13);
+  }
+  // substeps = 0: per stage interval (0.1 / 3) as many fast steps as the sub-step limit 0.008
+  // needs, ceil(4.17) = 5.
+  const std::string erk33 = "mri:ARKODE_MRI_GARK_ERK33a";
+  CHECK(split_run(0.1, 0, 1.0, true, erk33) == split_run(0.1, 5, 1.0, true, erk33));
+  CHECK(split_run(0.1, 0, 1.0, true, erk33) != split_run(0.1, 4, 1.0, true, erk33));
+  // Output times off the slow step's lattice: a shortened step to each, then back on the lattice.
+  SplitOscillators ode;
+  auto mri = make_integrator({erk33, 0.1, 5});
+  std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
+  mri->initialize(ode, 0.0, y.data());
+  for (double t : {0.25, 0.5, 1.0}) mri->advance_to(t);
+  CHECK(mri->time() == 1.0);
+  CHECK(mri->stats().steps == 11);  // 0.1, 0.2, 0.25 | 0.3, 0.4, 0.5 | 0.6, ..., 1.0
+  CHECK(distance(y, split_run(0.1, 5, 1.0, true, erk33)) < 1e-3);
+}
+
+TEST_CASE("MRI: bad settings are input errors", "[integrator]") {
+  CHECK_THROWS_AS(make_integrator({"mri:ARKODE_MRI_GARK_IRK21a", 0.1, 1}), InputError);  // implicit
+  CHECK_THROWS_AS(make_integrator({"mri:ARKODE_MRI_GARK_ERK33a", 0.0, 1}), InputError);  // needs a fixed slow step
+  Oscillator single;  // no fast part
+  std::vector<Real> y = {1.0, 0.0};
+  auto mri = make_integrator({"mri:ARKODE_MRI_GARK_ERK33a", 0.1, 1});
+  CHECK_THROWS_AS(mri->initialize(single, 0.0, y.data()), InputError);
 }
 
 TEST_CASE("predictor-corrector is second order", "[integrator]") {
