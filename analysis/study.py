@@ -46,9 +46,11 @@ INTEGRATORS = [
     ("dp5", "erk:ARKODE_DORMAND_PRINCE_7_4_5", 5, 6),
     ("verner6", "erk:ARKODE_VERNER_8_5_6", 6, 8),
 ]
-# Multi-rate pc (the solid sub-cycled, as many sub-steps as its limit needs), for fluid-solid cases:
-# its fixed steps are the fluid's, so its ladder reaches further.
-MULTIRATE = ("pc-multirate", ["integrator=pc", "substeps=0"], [1.2, 0.8, 0.4, 0.2])
+# Multi-rate integrators for fluid-solid cases, the solid with as many fast steps as its limit needs:
+# the sub-cycled pc, and ARKode's MRIStep (third order, its fast steps stable to a larger CFL number,
+# docs/performance.md). Their fixed steps are the fluid's, so their ladders reach further.
+MULTIRATE = [("pc-multirate", ["integrator=pc", "substeps=0"], [1.2, 0.8, 0.4, 0.2]),
+             ("mri", ["integrator=mri:ARKODE_MRI_GARK_ERK33a", "substep_cfl=0.9"], [2.4, 1.6, 1.2, 0.8])]
 CFL_LADDER = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]
 RTOLS = ["1e-2", "1e-4", "1e-6"]
 
@@ -377,10 +379,10 @@ def work_precision(a):
         if spec != "pc" and not a.no_adaptive:
             for rt in (a.rtols.split(",") if a.rtols else ["1e-3", "1e-5", "1e-7"]):
                 members[f"{lab}_rtol{rt}"] = [f"integrator={spec}", "dt=auto", f"rtol={rt}", f"atol={rt}"]
-    if case == "elastic-gate" and chosen(MULTIRATE[0]):
-        lab, spec_sets, ladder = MULTIRATE
-        for c in ladder:
-            members[f"{lab}_cfl{c:g}"] = spec_sets + [f"dt={c * unit:.9g}"]
+    for lab, spec_sets, ladder in MULTIRATE if case == "elastic-gate" else []:
+        if chosen(lab):
+            for c in ladder:
+                members[f"{lab}_cfl{c:g}"] = spec_sets + [f"dt={c * unit:.9g}"]
     if a.quick:  # the test suite: two steps of pc and Heun-Euler, one of BS3, one tolerance of DP5
         members = {k: v for k, v in members.items() if k in ("reference", "pc_cfl0.2", "pc_cfl0.1", "heun-euler_cfl0.2",
                                                               "heun-euler_cfl0.1", "bs3_cfl0.2", "dp5_rtol1e-5")}
@@ -407,7 +409,7 @@ def work_precision(a):
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 5))
-    for lab in [i[0] for i in INTEGRATORS] + [MULTIRATE[0]]:
+    for lab in [i[0] for i in INTEGRATORS] + [m[0] for m in MULTIRATE]:
         for kind, marker in (("cfl", "o-"), ("rtol", "s--")):
             pts = sorted((r["wall_s"], r["error_vs_reference"]) for r in rows
                          if r["integrator"] == lab and r["setting"].startswith(kind) and r.get("error_vs_reference"))
@@ -538,7 +540,7 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="threads of each reference run")
     ap.add_argument("--alphas", default="", help="stability, alpha: a comma-separated subset of the alpha ladder")
     ap.add_argument("--integrators", default="", help="a comma-separated subset of " + ",".join(i[0] for i in INTEGRATORS)
-                    + " (work-precision of the elastic gate also " + MULTIRATE[0] + ")")
+                    + " (work-precision of the elastic gate also " + ",".join(m[0] for m in MULTIRATE) + ")")
     ap.add_argument("--max-cfl", type=float, default=4.0, help="stability: the highest rung of the CFL ladder")
     ap.add_argument("--rtols", default="", help="the adaptive runs' rtol ladder (default " + ",".join(RTOLS)
                     + "; work-precision 1e-3,1e-5,1e-7)")

@@ -63,6 +63,8 @@ def pc_and_bs3(case, sets):
     return [("pc", case, sets), ("bs3", case, [s for s in sets if not s.startswith("dt=")] + BS3_CFL1)]
 
 
+MRI = ["integrator=mri:ARKODE_MRI_GARK_ERK33a", "substep_cfl=0.9"]
+
 # name -> list of (variant label, case, settings)
 BENCHMARKS = {
     "dam-break-2d-10k": pc_and_bs3(*dam_break(2, 0.1 / 71, 200)),
@@ -84,11 +86,15 @@ BENCHMARKS = {
         # The fluid's CFL step (c0 = 23.4 m/s) and as many gate sub-steps as its limit needs.
         ("pc-multirate-cfl", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=0", "dt=auto"]),
         ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + bs3_at(0.7)),
+        # MRIStep, the fluid at twice its pc CFL step (3.9e-5 s lost a gate particle at 0.29 s), the
+        # gate's fast steps at CFL 0.9 (docs/performance.md, thirteenth round).
+        ("mri", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + MRI + ["dt=2.6e-5"]),
     ],
     "gate-paper": [
         ("pc", "elastic-gate", FULL_GATE + ["substeps=1", "dt=3e-6"]),
         ("pc-multirate", "elastic-gate", FULL_GATE),
         ("bs3", "elastic-gate", FULL_GATE + bs3_at(0.7)),
+        ("mri", "elastic-gate", FULL_GATE + MRI + ["dt=1.5e-5"]),  # three times the default's fluid step
     ],
 }
 
@@ -145,7 +151,7 @@ def main():
     ap.add_argument("--sphfsi", default=os.path.join(ROOT, "build", "sphfsi"))
     ap.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "results.csv"))
     ap.add_argument("--only", nargs="+", choices=list(BENCHMARKS), help="these benchmarks only")
-    ap.add_argument("--variants", nargs="+", help="these integrator variants only (pc, bs3, pc-multirate)")
+    ap.add_argument("--variants", nargs="+", help="these integrator variants only (pc, bs3, pc-multirate, mri, ...)")
     ap.add_argument("--threads", nargs="+", type=int, default=[1, 2])
     ap.add_argument("--plot", help="PNG of the time per step against the particle count")
     a = ap.parse_args()

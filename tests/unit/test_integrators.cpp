@@ -257,6 +257,24 @@ TEST_CASE("threaded vector operations: as the serial ones compute them, whatever
     CHECK(same());
     N_VConst(0.125, out_s), N_VConst(0.125, out_t);
     CHECK(same());
+    // Linear combinations in one pass, rounded as the serial vector's fallback (a scale, then a
+    // linear sum per further vector): three vectors, out of place, in place as the first and as a
+    // later vector, and more vectors than one pass takes.
+    N_Vector three_s[3] = {serial[0], serial[1], serial[0]}, three_t[3] = {threaded[0], threaded[1], threaded[0]};
+    realtype c[3] = {0.3, -1.0, 1.0};
+    N_VLinearCombination(3, c, three_s, out_s), N_VLinearCombination(3, c, three_t, out_t);
+    CHECK(same());
+    three_s[0] = out_s, three_t[0] = out_t;
+    N_VLinearCombination(3, c, three_s, out_s), N_VLinearCombination(3, c, three_t, out_t);
+    CHECK(same());
+    three_s[0] = serial[1], three_t[0] = threaded[1], three_s[2] = out_s, three_t[2] = out_t;
+    N_VLinearCombination(3, c, three_s, out_s), N_VLinearCombination(3, c, three_t, out_t);
+    CHECK(same());
+    std::vector<N_Vector> many_s(20), many_t(20);
+    std::vector<realtype> weights(20);
+    for (int v = 0; v < 20; ++v) many_s[v] = serial[v % 2], many_t[v] = threaded[v % 2], weights[v] = 0.1 * v - 0.7;
+    N_VLinearCombination(20, weights.data(), many_s.data(), out_s), N_VLinearCombination(20, weights.data(), many_t.data(), out_t);
+    CHECK(same());
     // Order-free reductions are exact; the weighted norm is summed in another order, so it
     // agrees within the serial sum's own rounding bound, n eps of the (positive) sum.
     CHECK(N_VMaxNorm(threaded[0]) == N_VMaxNorm(serial[0]));

@@ -104,3 +104,19 @@ TEST_CASE("elastic gate at CI size tracks the early experimental points with no 
   CHECK(res["tip_uy_rmse"].get<double>() < 0.0025);
   CHECK(res["penetrations_max"].get<double>() == 0.0);
 }
+
+TEST_CASE("elastic gate at CI size with MRIStep at three times the fluid step: the same early points", "[validation][fsi]") {
+  // The multi-rate pc's test above with ARKode's MRIStep: the fluid at dt = 1.5e-5 s (the
+  // default's 5e-6 s times 3), the gate's fast steps at CFL 0.9. The same tolerances.
+  const auto r = run_case("elastic-gate",
+                          {{"dx", "0.0025"}, {"dx_solid", "0.00125"}, {"dx_fluid_far", "0.0025"}, {"t_end", "0.085"},
+                           {"frame_interval", "0.085"}, {"integrator", "mri:ARKODE_MRI_GARK_ERK33a"}, {"dt", "1.5e-5"},
+                           {"substep_cfl", "0.9"}},
+                          "elastic-gate-ci-mri", 1);
+  REQUIRE(r["status"] == "completed");
+  const auto& res = r["results"];
+  CHECK(res["tip_ux_rmse_points"].get<int>() == 3);
+  CHECK(res["tip_ux_rmse"].get<double>() < 0.008);
+  CHECK(res["tip_uy_rmse"].get<double>() < 0.0025);
+  CHECK(res["penetrations_max"].get<double>() == 0.0);
+}
