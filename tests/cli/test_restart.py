@@ -151,6 +151,25 @@ class KillAndResume(RunFolders):
                     self.assertNotEqual(record(out)["steps"], 0)
 
 
+    def test_multi_rate_runs_of_the_gate_resume_bit_identical(self):
+        # The gate's case default substeps=2 is the pc's; an MRI or ERK run does not take it, and
+        # its resumed part must not either (a resumed run's parameters all read as set).
+        sets = ["--set", "dx=0.0025", "--set", "dx_solid=0.00125", "--set", "t_end=0.004", "--set", "frame_interval=0.001",
+                "--set", "checkpoint_interval=0.002", *QUIET, "--threads", "1"]
+        for integrator in ["mri:ARKODE_MRI_GARK_ERK33a --set dt=1.5e-5 --set substep_cfl=0.9",
+                           "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3 --set dt=5e-6"]:
+            with self.subTest(integrator=integrator):
+                args = ["--integrator", *integrator.split()] + sets
+                tag = integrator.split()[0].replace(":", "-")
+                reference, out = self.path(tag + "-reference"), self.path(tag + "-resumed")
+                self.assertEqual(sphfsi("run", "elastic-gate", *args, "--out", reference).returncode, 0)
+                half = [a if a != "t_end=0.004" else "t_end=0.002" for a in args]
+                self.assertEqual(sphfsi("run", "elastic-gate", *half, "--out", out).returncode, 0)
+                r = sphfsi("run", "--resume", out, "--set", "t_end=0.004", *QUIET)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
+
+
 class SweepInterrupt(RunFolders):
     def test_an_interrupted_sweep_resumes_its_members(self):
         case, sets = "elastic-gate", CASES["elastic-gate"]
