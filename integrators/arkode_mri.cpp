@@ -120,8 +120,9 @@ struct ArkodeMri::Impl {
 
   /// z' = f_fast(z) + r(t) from t0 to t_out, r MRIStep's forcing polynomial: fixed steps of the
   /// inner table on the fast part's components alone. The other components have z' = r(t) and
-  /// take its exact integral, one pass for the interval (the inner table, of order >= the
-  /// polynomial's degree + 1, would compute the same up to rounding, stage by stage).
+  /// take its exact integral, one pass for the interval. Stage by stage, the inner table would
+  /// integrate r exactly up to its own order: for the third-order couplings' quadratic r the same
+  /// up to rounding.
   void fast_steps(MRIStepInnerStepper stepper, double t0, double t_out, Real* y) {
     realtype t_shift = 0.0, t_scale = 1.0;
     N_Vector* forcing = nullptr;

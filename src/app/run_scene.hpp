@@ -73,8 +73,10 @@ template <int D> int run_scene(const RunSetup& setup) {
     settings.substeps = setup.checkpoint->record.at("substeps").get<int>();
   settings.rtol = p.get_real("rtol");
   settings.atol = p.get_real("atol");
-  if ((settings.substeps != 1 || mri) && !((settings.spec == "pc" || mri) && scene.has_fluid() && scene.has_solid()))
-    throw InputError("substeps (multi-rate) and the mri integrators need pc or mri and a scene with fluid and solid");
+  const bool fluid_and_solid = scene.has_fluid() && scene.has_solid();
+  if (mri && !fluid_and_solid) throw InputError("the mri integrators need a scene with fluid and solid");
+  if (!mri && settings.substeps != 1 && !(settings.spec == "pc" && fluid_and_solid))
+    throw InputError("substeps (multi-rate) needs the pc integrator and a scene with fluid and solid");
   if (scene.has(Term::density_summation) && settings.spec != "pc")
     throw InputError("density = summation works with the pc integrator only");
   auto integrator = make_integrator(settings);

@@ -74,6 +74,13 @@ class BadInput(unittest.TestCase):
     def test_unknown_integrator(self):
         self.assert_input_error(run("run", "dam-break", "--integrator", "rk4", *self.out()), "unknown integrator")
 
+    def test_mri_settings(self):
+        mri = ["--integrator", "mri:ARKODE_MRI_GARK_ERK33a"]
+        self.assert_input_error(run("run", "elastic-gate", "--integrator", "mri:NOPE", *self.out()),
+                                "unknown MRI coupling", "NOPE", "ARKODE_MRI_GARK_ERK33a")
+        self.assert_input_error(run("run", "elastic-gate", *mri, "--set", "dt=auto", *self.out()), "fixed slow step")
+        self.assert_input_error(run("run", "dam-break", *mri, "--set", "dt=1e-4", *self.out()), "mri", "fluid and solid")
+
     def test_summation_needs_pc(self):
         self.assert_input_error(run("run", "dam-break", "--set", "density=summation", "--integrator",
                                     "erk:ARKODE_HEUN_EULER_2_1_2", *self.out()), "summation")
