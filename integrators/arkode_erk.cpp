@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <sstream>
 
+#include "integrators/arkode_errors.hpp"
 #include "integrators/threaded_nvector.hpp"
 
 namespace sphfsi {
@@ -66,35 +66,21 @@ ARKodeButcherTable with_fsal_stage(ARKodeButcherTable t) {
 
 }  // namespace
 
-struct ArkodeErk::Impl {
+struct ArkodeErk::Impl : ArkodeErrors {
   SUNContext context = nullptr;
   N_Vector y = nullptr;
   N_Vector atol = nullptr;
   void* mem = nullptr;
   OdeSystem* system = nullptr;
-  std::optional<std::string> failure;  // what the RHS threw, handed back through ARKode
-  std::string last_error;              // ARKode's own message
 
   static int rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
-    auto* self = static_cast<Impl*>(data);
-    try {
-      self->system->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-      return 0;
-    } catch (const DivergenceError& e) {
-      self->failure = e.what();
-      return -1;  // unrecoverable: ARKode stops and reports
-    }
+    Impl& m = *static_cast<Impl*>(data);
+    return m.call([&] { m.system->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
   }
   static int stability(N_Vector y, realtype t, realtype* hstab, void* data) {
     auto* self = static_cast<Impl*>(data);
     *hstab = self->system->max_stable_step(t, N_VGetArrayPointer(y));
     return 0;
-  }
-  static void error_handler(int, const char* module, const char* function, char* msg, void* data) {
-    static_cast<Impl*>(data)->last_error = std::string(module) + "." + function + ": " + msg;
-  }
-  void check(int flag, const char* call) const {
-    if (flag < 0) throw std::runtime_error(std::string("ARKode ") + call + " failed: " + last_error);
   }
   ~Impl() {
     if (mem) ERKStepFree(&mem);
@@ -134,7 +120,7 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
   use_threaded_operations(m.y);            // before ERKStepCreate clones it
   m.mem = ERKStepCreate(&Impl::rhs, t0, m.y, m.context);
   if (!m.mem) throw std::runtime_error("ERKStepCreate failed");
-  m.check(ERKStepSetErrHandlerFn(m.mem, &Impl::error_handler, &m), "SetErrHandlerFn");
+  m.check(ERKStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "SetErrHandlerFn");
   m.check(ERKStepSetUserData(m.mem, &m), "SetUserData");
   ARKodeButcherTable table = ARKodeButcherTable_LoadERKByName(table_.c_str());
   if (fsal_stage_added_) {
@@ -180,7 +166,7 @@ bool ArkodeErk::advance_to(double t_out, const StopRequest& stop) {
       realtype t_cur = t_reached;
       ERKStepGetCurrentTime(m.mem, &t_cur);
       std::ostringstream msg;
-      msg << (m.failure ? *m.failure : m.last_error) << " (" << name() << " step " << resumed_stats_.steps + steps + 1
+      msg << m.what_failed() << " (" << name() << " step " << resumed_stats_.steps + steps + 1
           << ", t = " << t_cur << " s)";
       throw DivergenceError(msg.str());
     }

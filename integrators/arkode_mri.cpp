@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <sstream>
 
+#include "integrators/arkode_errors.hpp"
 #include "integrators/threaded_nvector.hpp"
 
 namespace sphfsi {
@@ -58,7 +58,7 @@ const std::vector<std::string>& ArkodeMri::coupling_names() {
   return names;
 }
 
-struct ArkodeMri::Impl {
+struct ArkodeMri::Impl : ArkodeErrors {
   explicit Impl(const char* inner_table) : inner(inner_table) {}
   SUNContext context = nullptr;
   N_Vector y = nullptr;
@@ -74,20 +74,9 @@ struct ArkodeMri::Impl {
   int substeps = 0;                    // fast steps per stage interval; 0: from fast_limit
   double fast_limit = 0.0;             // the fast part's step limit, set at each slow step
   long fast_evaluations = 0;           // of this run part
-  std::optional<std::string> failure;  // what the RHS threw, handed back through ARKode
-  std::string last_error;              // ARKode's own message
   long steps_taken = 0;                // of this run part (t = t0 + k H on the lattice)
   double t0 = 0.0;
 
-  template <class F> int call(F f) {
-    try {
-      f();
-      return 0;
-    } catch (const DivergenceError& e) {
-      failure = e.what();
-      return -1;  // unrecoverable: ARKode stops and reports
-    }
-  }
   static Impl& of(MRIStepInnerStepper stepper) {
     void* content = nullptr;
     MRIStepInnerStepper_GetContent(stepper, &content);
@@ -172,12 +161,6 @@ struct ArkodeMri::Impl {
     });
   }
 
-  static void error_handler(int, const char* module, const char* function, char* msg, void* data) {
-    static_cast<Impl*>(data)->last_error = std::string(module) + "." + function + ": " + msg;
-  }
-  void check(int flag, const char* call) const {
-    if (flag < 0) throw std::runtime_error(std::string("ARKode ") + call + " failed: " + last_error);
-  }
   ~Impl() {
     if (mem) MRIStepFree(&mem);
     if (inner_stepper) MRIStepInnerStepper_Free(&inner_stepper);
@@ -232,7 +215,7 @@ void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
 
   m.mem = MRIStepCreate(&Impl::slow_rhs, nullptr, t0, m.y, m.inner_stepper, m.context);
   if (!m.mem) throw std::runtime_error("MRIStepCreate failed");
-  m.check(MRIStepSetErrHandlerFn(m.mem, &Impl::error_handler, &m), "MRIStepSetErrHandlerFn");
+  m.check(MRIStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "MRIStepSetErrHandlerFn");
   m.check(MRIStepSetUserData(m.mem, &m), "MRIStepSetUserData");
   MRIStepCoupling coupling = MRIStepCoupling_LoadTableByName(coupling_.c_str());
   const int set = MRIStepSetCoupling(m.mem, coupling);  // MRIStep keeps a copy
@@ -264,7 +247,7 @@ bool ArkodeMri::advance_to(double t_out, const StopRequest& stop) {
     const int flag = MRIStepEvolve(m.mem, t_next, m.y, &t_reached, ARK_ONE_STEP);
     if (flag < 0) {
       std::ostringstream msg;
-      msg << (m.failure ? *m.failure : m.last_error) << " (" << name() << " step " << stats().steps + 1
+      msg << m.what_failed() << " (" << name() << " step " << stats().steps + 1
           << ", t = " << t_ << " s)";
       throw DivergenceError(msg.str());
     }

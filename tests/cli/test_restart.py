@@ -126,21 +126,24 @@ class KillAndResume(RunFolders):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assert_same_run(reference, out)
 
+    def whole_and_resumed(self, case, integrator, sets, t_end, t_half):
+        """The run to t_end, and the same run stopped at t_half and resumed with t_end: their folders."""
+        args = ["--integrator", *integrator.split()] + sets
+        tag = integrator.split()[0].replace(":", "-")
+        reference, out = self.path(tag + "-reference"), self.path(tag + "-resumed")
+        self.assertEqual(sphfsi("run", case, *args, "--set", f"t_end={t_end}", "--out", reference).returncode, 0)
+        self.assertEqual(sphfsi("run", case, *args, "--set", f"t_end={t_half}", "--out", out).returncode, 0)
+        r = sphfsi("run", "--resume", out, "--set", f"t_end={t_end}", *QUIET)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return reference, out
+
     def test_fixed_step_erk_resumes_bit_identical_and_adaptive_within_tolerance(self):
-        sets = ["--set", "dx=0.01", "--set", "t_end=0.3", "--set", "frame_interval=0.05",
-                "--set", "checkpoint_interval=0.05", *QUIET, "--threads", "1"]
+        sets = ["--set", "dx=0.01", "--set", "frame_interval=0.05", "--set", "checkpoint_interval=0.05", *QUIET,
+                "--threads", "1"]
         for integrator, exact in [("erk:ARKODE_BOGACKI_SHAMPINE_4_2_3 --set dt=2e-5", True),
                                   ("erk:ARKODE_DORMAND_PRINCE_7_4_5", False)]:
             with self.subTest(integrator=integrator):
-                args = ["--integrator", *integrator.split()] + sets
-                tag = integrator.split()[0].replace(":", "-")
-                reference, out = self.path(tag + "-reference"), self.path(tag + "-resumed")
-                self.assertEqual(sphfsi("run", "dam-break", *args, "--out", reference).returncode, 0)
-                # The same run stopped at half time and continued with a later t_end.
-                half = [a if a != "t_end=0.3" else "t_end=0.15" for a in args]
-                self.assertEqual(sphfsi("run", "dam-break", *half, "--out", out).returncode, 0)
-                r = sphfsi("run", "--resume", out, "--set", "t_end=0.3", *QUIET)
-                self.assertEqual(r.returncode, 0, r.stderr)
+                reference, out = self.whole_and_resumed("dam-break", integrator, sets, 0.3, 0.15)
                 if exact:
                     self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
                 else:
@@ -150,23 +153,15 @@ class KillAndResume(RunFolders):
                     self.assertAlmostEqual(a["front_Z_final"], b["front_Z_final"], delta=1e-3 * a["front_Z_final"])
                     self.assertNotEqual(record(out)["steps"], 0)
 
-
     def test_multi_rate_runs_of_the_gate_resume_bit_identical(self):
         # The gate's case default substeps=2 is the pc's; an MRI or ERK run does not take it, and
         # its resumed part must not either (a resumed run's parameters all read as set).
-        sets = ["--set", "dx=0.0025", "--set", "dx_solid=0.00125", "--set", "t_end=0.004", "--set", "frame_interval=0.001",
+        sets = ["--set", "dx=0.0025", "--set", "dx_solid=0.00125", "--set", "frame_interval=0.001",
                 "--set", "checkpoint_interval=0.002", *QUIET, "--threads", "1"]
         for integrator in ["mri:ARKODE_MRI_GARK_ERK33a --set dt=1.5e-5 --set substep_cfl=0.9",
                            "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3 --set dt=5e-6"]:
             with self.subTest(integrator=integrator):
-                args = ["--integrator", *integrator.split()] + sets
-                tag = integrator.split()[0].replace(":", "-")
-                reference, out = self.path(tag + "-reference"), self.path(tag + "-resumed")
-                self.assertEqual(sphfsi("run", "elastic-gate", *args, "--out", reference).returncode, 0)
-                half = [a if a != "t_end=0.004" else "t_end=0.002" for a in args]
-                self.assertEqual(sphfsi("run", "elastic-gate", *half, "--out", out).returncode, 0)
-                r = sphfsi("run", "--resume", out, "--set", "t_end=0.004", *QUIET)
-                self.assertEqual(r.returncode, 0, r.stderr)
+                reference, out = self.whole_and_resumed("elastic-gate", integrator, sets, 0.004, 0.002)
                 self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
 
 
