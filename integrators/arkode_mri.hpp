@@ -25,7 +25,7 @@ class ArkodeMri final : public Integrator {
 
   void initialize(OdeSystem& system, double t0, Real* y) override;
   bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
-  /// Fixed steps only, so the time and the statistics are all there is to keep.
+  /// Fixed steps only, so the time, the step lattice and the statistics are all there is to keep.
   IntegratorState save() const override;
   void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
   double time() const override { return t_; }
