@@ -67,10 +67,6 @@ template <int D> int run_scene(const RunSetup& setup) {
   // over: unless given, they follow from substep_cfl.
   const bool mri = settings.spec.rfind("mri:", 0) == 0;
   settings.substeps = settings.spec == "pc" || p.changed("substeps") ? int(p.get_integer("substeps")) : mri ? 0 : 1;
-  // A resumed run's parameters all read as set (from its checkpoint): it goes on with the
-  // sub-steps its record shows, as the run did before.
-  if (setup.checkpoint && setup.checkpoint->record.contains("substeps"))
-    settings.substeps = setup.checkpoint->record.at("substeps").get<int>();
   settings.rtol = p.get_real("rtol");
   settings.atol = p.get_real("atol");
   const bool fluid_and_solid = scene.has_fluid() && scene.has_solid();
@@ -216,7 +212,7 @@ template <int D> int run_scene(const RunSetup& setup) {
     Checkpoint c;
     c.sequence = ++checkpoint_sequence;
     c.record = {{"case", scene.case_name}, {"parameters", p.to_json()}, {"time_s", t_now},
-                {"integrator", integrator->save()}, {"substeps", settings.substeps}, {"counters", counters()}};
+                {"parameters_changed", p.changed_names()}, {"integrator", integrator->save()}, {"counters", counters()}};
     c.state = y;
     c.frame_times = frames.times();
     c.probe_times = table.time;

@@ -139,6 +139,18 @@ void Parameters::set_from_json(const nlohmann::json& values, const std::string& 
   }
 }
 
+std::vector<std::string> Parameters::changed_names() const {
+  std::vector<std::string> names;
+  for (const auto& e : entries_)
+    if (e.changed) names.push_back(e.name);
+  return names;
+}
+void Parameters::set_changed(const std::vector<std::string>& names) {
+  for (auto& e : entries_) e.changed = false;
+  for (const auto& name : names)
+    if (auto it = index_.find(name); it != index_.end()) entries_[it->second].changed = true;
+}
+
 double Parameters::get_real(const std::string& name) const { return entry(name).number; }
 std::optional<double> Parameters::get_real_or_auto(const std::string& name) const {
   const Entry& e = entry(name);

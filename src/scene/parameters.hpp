@@ -52,6 +52,10 @@ class Parameters {
   bool get_bool(const std::string& name) const;
   const std::string& get_text(const std::string& name) const;
   bool changed(const std::string& name) const { return entry(name).changed; }
+  /// The parameters set by a case file or --set, and back: a resumed run, whose parameters all
+  /// come from its checkpoint, marks as set only those its first part had set.
+  std::vector<std::string> changed_names() const;
+  void set_changed(const std::vector<std::string>& names);
 
   const std::vector<Entry>& entries() const { return entries_; }
   nlohmann::json to_json() const;
