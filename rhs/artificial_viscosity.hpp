@@ -15,8 +15,7 @@ template <int D> struct ArtificialViscosity {
   Real fluid_sound_speed;  // [m/s]
   Real solid_sound_speed;  // [m/s]
   Real sound_speed(Kind k) const { return k == Kind::solid ? solid_sound_speed : fluid_sound_speed; }
-  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
-                RateAccumulator<D>& acc) const {
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) const {
     // Receding pairs add zero through min(v_ij . r_ij, 0) = (x - |x|) / 2 rather than a branch,
     // whose outcome is random in a flow (see CubicSpline::shape).
     const Real x = (f.v[i] - f.v[j]).dot(g.r_ij);
@@ -24,7 +23,7 @@ template <int D> struct ArtificialViscosity {
     const Real mu_ij = g.h_ij * vr * g.inv_r2_eta2;  // 0.01 h^2 = eta^2
     const Real c_sum = sound_speed(f.kind[i]) + sound_speed(f.kind[j]);
     const Real Pi_ij = -alpha * c_sum * mu_ij * g.inv_rho_sum;  // c_bar / rho_bar = c_sum / rho_sum
-    acc.dvdt -= f.m[j] * Pi_ij * g.gradW_ij;
+    flux.force -= Pi_ij * g.gradW_ij;
   }
 };
 

@@ -71,6 +71,7 @@ template <int D> Real barrier_gain(const Scene<D>& s) {
 /// On fluid particle i from each interface solid neighbour j (normal non-zero).
 template <int D> struct BarrierOnFluid {
   Real inv_dt;  // 1 / dt_b [1/s]
+  static constexpr bool acts_between_one_kind = false;  // fluid-solid pairs only: a symmetric sweep of the fluid skips it
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     if (f.kind[j] != Kind::solid || f.normal[j].isZero()) return;
     acc.dvdt += barrier_acceleration<D>(f.v[i] - f.v[j], f.normal[j], g.d_ij, g.h_ij, inv_dt);

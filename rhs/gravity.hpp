@@ -6,7 +6,6 @@ namespace sphfsi {
 /// Uniform body force per unit mass (gravity), added once per particle.
 template <int D> struct Gravity {
   Vec<D> g;  // [m/s^2]
-  void interact(Index, Index, const PairGeom<D>&, const ParticleFields<D>&, RateAccumulator<D>&) const {}
   void finish(Index, const ParticleFields<D>&, RateAccumulator<D>& acc) const { acc.dvdt += g; }
 };
 

@@ -11,7 +11,6 @@ namespace sphfsi {
 template <int D> struct JaumannStressRate {
   Real shear_modulus;  // G [Pa]
 
-  void interact(Index, Index, const PairGeom<D>&, const ParticleFields<D>&, RateAccumulator<D>&) const {}
   void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     const Mat<D>& G = acc.velocity_gradient;
     const Mat<D> strain_rate = 0.5 * (G + G.transpose());

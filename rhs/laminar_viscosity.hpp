@@ -10,11 +10,9 @@ namespace sphfsi {
 template <int D> struct LaminarViscosity {
   Real dynamic_viscosity;  // mu [Pa s]
 
-  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
-                RateAccumulator<D>& acc) const {
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) const {
     const Real mu_sum = 2.0 * dynamic_viscosity;
-    const Real factor = 4.0 * f.m[j] * mu_sum * g.r_ij.dot(g.gradW_ij) * sq(g.inv_rho_sum) * g.inv_r2_eta2;
-    acc.dvdt += factor * (f.v[i] - f.v[j]);
+    flux.force += 4.0 * mu_sum * g.r_ij.dot(g.gradW_ij) * sq(g.inv_rho_sum) * g.inv_r2_eta2 * (f.v[i] - f.v[j]);
   }
 };
 

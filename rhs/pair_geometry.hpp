@@ -53,4 +53,66 @@ template <int D> struct RateAccumulator {
   Mat<D> kernel_moment = Mat<D>::Zero();      // M_i of kernel_correction.hpp
 };
 
+/// The rates of a pair per unit of the other particle's mass or volume, the same for both
+/// particles up to the sign: the pair terms of this form (equal and opposite forces, the
+/// continuity sum, XSPH) add to it in
+///   void pair_flux(Index i, Index j, const PairGeom<D>&, const ParticleFields<D>&, PairFlux<D>&) const
+/// and the pair loops weigh it once per pair (add_flux_on_i, add_flux_on_j):
+///   dv_i/dt += m_j force,          dv_j/dt -= m_i force
+///   drho_i/dt += V_j divergence,   drho_j/dt += V_i divergence   (times rho: Continuity::finish)
+///   xsph_i += m_j smoothing,       xsph_j -= m_i smoothing
+/// so a symmetric sweep (symmetric_pair_loop.hpp) evaluates the pair once for both particles.
+/// Other terms define interact(i, j, g, f, acc), onto i alone.
+template <int D> struct PairFlux {
+  Vec<D> force = Vec<D>::Zero();      // [m^4 kg^-1 s^-2]: dv/dt per kg of the other particle
+  Real divergence = 0.0;              // (v_i - v_j) . gradW_ij [m^-D s^-1]
+  Vec<D> smoothing = Vec<D>::Zero();  // XSPH shift per kg of the other particle
+};
+
+/// What a symmetric sweep adds onto the second particle of a pair (the rates of PairFlux).
+template <int D> struct PairSums {
+  Vec<D> dvdt = Vec<D>::Zero();
+  Real drhodt = 0.0;
+  Vec<D> xsph_shift = Vec<D>::Zero();
+  PairSums& operator+=(const PairSums& o) {
+    dvdt += o.dvdt;
+    drhodt += o.drhodt;
+    xsph_shift += o.xsph_shift;
+    return *this;
+  }
+};
+
+/// i's rates from its pair with j.
+template <int D, class Acc> void add_flux_on_i(const PairFlux<D>& flux, Index j, const ParticleFields<D>& f, Acc& acc) {
+  acc.dvdt += f.m[j] * flux.force;
+  acc.drhodt += f.volume[j] * flux.divergence;
+  acc.xsph_shift += f.m[j] * flux.smoothing;
+}
+/// j's rates from its pair with i.
+template <int D, class Acc> void add_flux_on_j(const PairFlux<D>& flux, Index i, const ParticleFields<D>& f, Acc& acc) {
+  acc.dvdt -= f.m[i] * flux.force;
+  acc.drhodt += f.volume[i] * flux.divergence;
+  acc.xsph_shift -= f.m[i] * flux.smoothing;
+}
+
+/// Whether a term's pair rate has the form of PairFlux.
+template <int D, class Term>
+inline constexpr bool has_pair_flux =
+    requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) {
+      t.pair_flux(0, 0, g, f, flux);
+    };
+
+/// A term's rate onto i from neighbour j, whichever of the two forms it has.
+template <int D, class Term>
+void interact_on_i(const Term& term, Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
+                   RateAccumulator<D>& acc) {
+  if constexpr (has_pair_flux<D, Term>) {
+    PairFlux<D> flux;
+    term.pair_flux(i, j, g, f, flux);
+    add_flux_on_i<D>(flux, j, f, acc);
+  } else {
+    term.interact(i, j, g, f, acc);
+  }
+}
+
 }  // namespace sphfsi

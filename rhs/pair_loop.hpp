@@ -11,6 +11,7 @@
 #include <optional>
 #include <ranges>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "rhs/pair_geometry.hpp"
@@ -75,13 +76,76 @@ template <int D> Index pair_balanced_split(const NeighborList<D>& neighbors, Ind
   return begin + Index(split - particles.begin());
 }
 
+/// Whether a term has a pair rate of the general form (interact); others have a PairFlux or
+/// act per particle only (finish).
+template <int D, class Term>
+inline constexpr bool has_interact =
+    requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& a) {
+      t.interact(0, 0, g, f, a);
+    };
+
+/// Where the neighbours of a list [first, last) sorted by index reach `index`. Scanned back from
+/// the end: for the few at the tail (a fluid particle's walls and solid) that is cheaper than a
+/// bisection, whose branches the CPU mispredicts (docs/performance.md, fourteenth round).
+inline const Index* tail_from(const Index* first, const Index* last, Index index) {
+  while (last != first && last[-1] >= index) --last;
+  return last;
+}
+
+/// The neighbours js[0..count) of particle i that lie inside the support, with the geometry of
+/// each pair, written to `inside`; returns how many. Two neighbours a step, side by side in the
+/// lanes of packed instructions: the steps are independent chains of dependent operations (load,
+/// subtract, square root, kernel, division), two pairs per chain halve their number, and no
+/// branch on whether a neighbour is inside lets the CPU overlap them. Each lane is rounded as the
+/// scalar operations would round it (no fused operations, the same order). One neighbour a step
+/// was 1.2x slower (docs/performance.md, ninth round).
+template <int D, class Smoothing>
+std::size_t inside_support(Index i, const Index* js, std::ptrdiff_t count, const Smoothing& kernel,
+                           const ParticleFields<D>& f, std::vector<NeighborGeom<D>>& inside) {
+  // One slot spare: the second lane of an odd count's last step is written there, not counted.
+  if (inside.size() < static_cast<std::size_t>(count + 1)) inside.resize(count + 1);
+  const Vec<D> r_i = f.r[i];
+  const Real rho_i = f.rho[i];
+  std::size_t n = 0;
+  for (std::ptrdiff_t k = 0; k < count; k += 2) {
+    const Index pair[2] = {js[k], js[std::min<std::ptrdiff_t>(k + 1, count - 1)]};
+    Array2 x[D];  // component c of r_ij, one lane per neighbour
+    for (int c = 0; c < D; ++c) x[c] = r_i[c] - Array2(f.r[pair[0]][c], f.r[pair[1]][c]);
+    Array2 d2 = x[0] * x[0];
+    for (int c = 1; c < D; ++c) d2 += x[c] * x[c];
+    const Array2 h_ij = kernel.pair_h(i, pair);
+    const Array2 d = d2.sqrt();
+    Array2 W, dW_dr;
+    kernel.evaluate(d, h_ij, W, dW_dr);
+    // One division for three reciprocals: divisions dominate the cost of a pair.
+    const Array2 a = d2 + 0.01 * (h_ij * h_ij), b = rho_i + Array2(f.rho[pair[0]], f.rho[pair[1]]);  // eta = 0.1 h
+    const Array2 q = (d * a * b).inverse();
+    const Array2 inv_r2_eta2 = d * b * q, inv_rho_sum = d * a * q, gradW_factor = dW_dr * a * b * q;
+    for (int l = 0; l < 2; ++l) {
+      NeighborGeom<D>& ng = inside[n];
+      PairGeom<D>& g = ng.g;
+      ng.j = pair[l];
+      for (int c = 0; c < D; ++c) g.r_ij[c] = x[c][l];
+      g.d_ij = d[l];
+      g.h_ij = h_ij[l];
+      g.W_ij = W[l];
+      g.inv_r2_eta2 = inv_r2_eta2[l];
+      g.inv_rho_sum = inv_rho_sum[l];
+      g.gradW_ij = gradW_factor[l] * g.r_ij;
+      // Kept only inside the support 2h; a NaN position stays in, so its rates turn NaN and
+      // the divergence check catches it.
+      n += !(d2[l] >= 4.0 * sq(h_ij[l])) && (l == 0 || k + 1 < count);
+    }
+  }
+  return n;
+}
+
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 /// Two loops per particle: the first computes the geometry of every neighbour inside the
-/// support into a small buffer, two neighbours a step (independent iterations, and no branch on
-/// whether a neighbour is inside, so the CPU overlaps their square roots and divisions); the
-/// second applies the terms, whose sums onto i are the only chain from one neighbour to the
-/// next. One loop doing both was about 9 % slower on one thread, one neighbour a step 1.2x
-/// slower (docs/performance.md).
+/// support (inside_support); the second applies the terms, whose sums onto i are the only chain
+/// from one neighbour to the next. One loop doing both was about 9 % slower on one thread
+/// (docs/performance.md). A store with start(i, acc) gives the sums their starting values (the
+/// symmetric sweep's pair sums), others start from zero.
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
 // force, out of line per pair).
 template <int D, class Smoothing, class Store, class... Terms>
@@ -103,56 +167,37 @@ template <int D, class Smoothing, class Store, class... Terms>
 #pragma omp parallel
   schedule.run([&](std::int64_t particle) {
     const Index i = Index(particle);
-    const Vec<D> r_i = f.r[i];
-    const Real rho_i = f.rho[i];
     const Index* first = neighbors.begin(i);
     const Index* last = neighbors.end(i);
-    if (!from.everything()) {
+    if (from.everything()) {
+    } else if (from.end == std::numeric_limits<Index>::max()) {
+      first = tail_from(first, last, from.begin);
+    } else {
       first = std::lower_bound(first, last, from.begin);
       last = std::lower_bound(first, last, from.end);
     }
-    // Grows to the largest neighbour count once per thread, then is reused (one slot spare: the
-    // second lane of an odd count's last step is written there and not counted).
+    // Grows to the largest neighbour count once per thread, then is reused.
     thread_local std::vector<NeighborGeom<D>> inside;
-    const std::ptrdiff_t count = last - first;
-    if (inside.size() < static_cast<std::size_t>(count + 1)) inside.resize(count + 1);
-    std::size_t n = 0;
-    // Two neighbours a step, side by side in the lanes of packed instructions: the steps are
-    // independent chains of dependent operations (load, subtract, square root, kernel, division),
-    // and two pairs per chain halve their number. Each lane is rounded as the scalar operations
-    // would round it (no fused operations, the same order), so results do not change.
-    for (std::ptrdiff_t k = 0; k < count; k += 2) {
-      const Index js[2] = {first[k], first[std::min<std::ptrdiff_t>(k + 1, count - 1)]};
-      Array2 x[D];  // component c of r_ij, one lane per neighbour
-      for (int c = 0; c < D; ++c) x[c] = r_i[c] - Array2(f.r[js[0]][c], f.r[js[1]][c]);
-      Array2 d2 = x[0] * x[0];
-      for (int c = 1; c < D; ++c) d2 += x[c] * x[c];
-      const Array2 h_ij = kernel.pair_h(i, js);
-      const Array2 d = d2.sqrt();
-      Array2 W, dW_dr;
-      kernel.evaluate(d, h_ij, W, dW_dr);
-      // One division for three reciprocals: divisions dominate the cost of a pair.
-      const Array2 a = d2 + 0.01 * (h_ij * h_ij), b = rho_i + Array2(f.rho[js[0]], f.rho[js[1]]);  // eta = 0.1 h
-      const Array2 q = (d * a * b).inverse();
-      const Array2 inv_r2_eta2 = d * b * q, inv_rho_sum = d * a * q, gradW_factor = dW_dr * a * b * q;
-      for (int l = 0; l < 2; ++l) {
-        NeighborGeom<D>& ng = inside[n];
-        PairGeom<D>& g = ng.g;
-        ng.j = js[l];
-        for (int c = 0; c < D; ++c) g.r_ij[c] = x[c][l];
-        g.d_ij = d[l];
-        g.h_ij = h_ij[l];
-        g.W_ij = W[l];
-        g.inv_r2_eta2 = inv_r2_eta2[l];
-        g.inv_rho_sum = inv_rho_sum[l];
-        g.gradW_ij = gradW_factor[l] * g.r_ij;
-        // Kept only inside the support 2h; a NaN position stays in, so its rates turn NaN and
-        // the divergence check catches it.
-        n += !(d2[l] >= 4.0 * sq(h_ij[l])) && (l == 0 || k + 1 < count);
-      }
-    }
+    const std::size_t n = inside_support<D>(i, first, last - first, kernel, f, inside);
     RateAccumulator<D> acc;
-    for (std::size_t k = 0; k < n; ++k) (terms.interact(i, inside[k].j, inside[k].g, f, acc), ...);
+    if constexpr (requires { store.start(i, acc); }) store.start(i, acc);
+    // The PairFlux terms' sum is weighed once per pair, then the others add theirs.
+    constexpr bool any_flux = (has_pair_flux<D, Terms> || ...);
+    for (std::size_t k = 0; k < n; ++k) {
+      const NeighborGeom<D>& ng = inside[k];
+      if constexpr (any_flux) {
+        PairFlux<D> flux;
+        auto add = [&](const auto& term) {
+          if constexpr (has_pair_flux<D, std::decay_t<decltype(term)>>) term.pair_flux(i, ng.j, ng.g, f, flux);
+        };
+        (add(terms), ...);
+        add_flux_on_i<D>(flux, ng.j, f, acc);
+      }
+      auto interact = [&](const auto& term) {
+        if constexpr (has_interact<D, std::decay_t<decltype(term)>>) term.interact(i, ng.j, ng.g, f, acc);
+      };
+      (interact(terms), ...);
+    }
     auto finish = [&](const auto& term) {
       if constexpr (requires { term.finish(i, f, acc); }) term.finish(i, f, acc);
     };
@@ -186,19 +231,24 @@ struct TermsPass final : PairPass<D> {
   }
 };
 
-/// Builds a pass from required terms plus optional ones: each std::optional that holds a value
-/// joins the pass at compile time (one instantiation per combination).
-template <int D, class Smoothing, class Store, class... Chosen>
-std::unique_ptr<PairPass<D>> make_pass(Index b, Index e, const Smoothing& k, const Store& s,
-                                       std::tuple<Chosen...> chosen) {
-  return std::make_unique<TermsPass<D, Smoothing, Store, Chosen...>>(b, e, k, s, std::move(chosen));
+/// Builds a pass of type Pass (TermsPass, or SymmetricTermsPass of symmetric_pair_loop.hpp)
+/// from required terms plus optional ones: each std::optional that holds a value joins the pass
+/// at compile time (one instantiation per combination).
+template <template <int, class, class, class...> class Pass, int D, class Smoothing, class Store, class... Chosen>
+std::unique_ptr<PairPass<D>> make_pass_of(Index b, Index e, const Smoothing& k, const Store& s,
+                                          std::tuple<Chosen...> chosen) {
+  return std::make_unique<Pass<D, Smoothing, Store, Chosen...>>(b, e, k, s, std::move(chosen));
 }
-template <int D, class Smoothing, class Store, class... Chosen, class Opt, class... Rest>
-std::unique_ptr<PairPass<D>> make_pass(Index b, Index e, const Smoothing& k, const Store& s,
-                                       std::tuple<Chosen...> chosen, const std::optional<Opt>& opt,
-                                       const Rest&... rest) {
-  if (opt) return make_pass<D>(b, e, k, s, std::tuple_cat(std::move(chosen), std::tuple<Opt>(*opt)), rest...);
-  return make_pass<D>(b, e, k, s, std::move(chosen), rest...);
+template <template <int, class, class, class...> class Pass, int D, class Smoothing, class Store, class... Chosen,
+          class Opt, class... Rest>
+std::unique_ptr<PairPass<D>> make_pass_of(Index b, Index e, const Smoothing& k, const Store& s,
+                                          std::tuple<Chosen...> chosen, const std::optional<Opt>& opt,
+                                          const Rest&... rest) {
+  if (opt) return make_pass_of<Pass, D>(b, e, k, s, std::tuple_cat(std::move(chosen), std::tuple<Opt>(*opt)), rest...);
+  return make_pass_of<Pass, D>(b, e, k, s, std::move(chosen), rest...);
+}
+template <int D, class... Args> std::unique_ptr<PairPass<D>> make_pass(const Args&... args) {
+  return make_pass_of<TermsPass, D>(args...);
 }
 
 }  // namespace sphfsi

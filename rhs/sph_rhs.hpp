@@ -26,6 +26,7 @@
 #include "rhs/semi_implicit_stress.hpp"
 #include "rhs/solid_stress_force.hpp"
 #include "rhs/step_limits.hpp"
+#include "rhs/symmetric_pair_loop.hpp"
 #include "rhs/total_lagrangian_solid.hpp"
 #include "rhs/velocity_gradient.hpp"
 #include "rhs/xsph.hpp"
@@ -277,7 +278,9 @@ template <int D> class SphRhs final : public OdeSystem {
     if (s.has(Term::barrier_force) && !(s.solid_options.barrier_step > 0.0))
       throw std::logic_error("the barrier force needs a characteristic step");
     const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
-    if (s.has_fluid()) passes_.push_back(make_pass<D>(
+    // The fluid's pairs with each other evaluated once for both particles (half the work;
+    // docs/performance.md, fourteenth round), those with walls and solid from the fluid's side.
+    if (s.has_fluid()) passes_.push_back(make_pass_of<SymmetricTermsPass, D>(
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when(Term::continuity, Continuity<D>{}),
         when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),

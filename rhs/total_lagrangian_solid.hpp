@@ -109,8 +109,8 @@ template <int D, class Smoothing, class Store> class TotalLagrangianSolid final 
           g.gradW_ij = p.mass_gradW / f.m[p.j];
           g.inv_r2_eta2 = 1.0 / (g.r_ij.squaredNorm() + 0.01 * sq(p.h_ij));
           g.inv_rho_sum = 1.0 / (f.rho[i] + f.rho[p.j]);
-          if (viscosity_) viscosity_->interact(i, p.j, g, f, acc);
-          if (xsph_) xsph_->interact(i, p.j, g, f, acc);
+          if (viscosity_) interact_on_i<D>(*viscosity_, i, p.j, g, f, acc);
+          if (xsph_) interact_on_i<D>(*xsph_, i, p.j, g, f, acc);
         }
       }
       acc.velocity_gradient = velocity_gradient_[k];

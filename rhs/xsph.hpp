@@ -11,10 +11,9 @@ template <int D> struct Xsph {
   Real epsilon;
   Kind phase;
 
-  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
-                RateAccumulator<D>& acc) const {
-    if (f.kind[j] != phase) return;
-    acc.xsph_shift -= 2.0 * epsilon * f.m[j] * g.inv_rho_sum * g.W_ij * (f.v[i] - f.v[j]);
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) const {
+    if (f.kind[j] != phase) return;  // i is of the phase: the pass is over its particles
+    flux.smoothing -= 2.0 * epsilon * g.inv_rho_sum * g.W_ij * (f.v[i] - f.v[j]);
   }
 };
 

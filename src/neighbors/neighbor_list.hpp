@@ -41,6 +41,7 @@ template <int D> class NeighborList {
     const Real rc2 = sq(cutoff_ + skin_);
     const Real* h = smoothing_length_ ? smoothing_length_->data() : nullptr;
     start_.assign(std::size_t(n) + 1, 0);
+    lower_.resize(std::size_t(n));
     auto for_each_pair = [&](Index i, auto&& emit) {
       cells_.for_each_near(r[i], [&](Index j) {
         if (j == i || (i >= n_moving && j >= n_moving)) return;
@@ -65,6 +66,7 @@ template <int D> class NeighborList {
         for_each_pair(i, [&](Index j) { mine.push_back(j); });
         std::sort(mine.begin() + std::ptrdiff_t(first), mine.end());
         start_[i + 1] = Index(mine.size() - first);
+        lower_[i] = Index(std::lower_bound(mine.begin() + std::ptrdiff_t(first), mine.end(), i) - mine.begin()) - Index(first);
       }
 #pragma omp single
       {
@@ -80,9 +82,12 @@ template <int D> class NeighborList {
 
   const Index* begin(Index i) const { return neighbors_.data() + start_[i]; }
   const Index* end(Index i) const { return neighbors_.data() + start_[i + 1]; }
+  /// The first neighbour of i with a higher index: [higher(i), end(i)) lists each pair once.
+  const Index* higher(Index i) const { return begin(i) + lower_[i]; }
   Index count(Index i) const { return start_[i + 1] - start_[i]; }
   std::size_t total_pairs() const { return neighbors_.size(); }
   Real cutoff() const { return cutoff_; }
+  Real skin() const { return skin_; }
   long builds() const { return builds_; }
 
  private:
@@ -102,6 +107,7 @@ template <int D> class NeighborList {
   Real cutoff_, skin_;
   const std::vector<Real>* smoothing_length_ = nullptr;
   std::vector<Index> start_, neighbors_;
+  std::vector<Index> lower_;  // per particle, how many of its neighbours have a lower index
   std::vector<std::vector<Index>> thread_lists_;  // build()'s per-thread scratch, kept for the next build
   std::vector<Vec<D>> built_at_;
   long builds_ = 0;

@@ -128,6 +128,102 @@ template <int D> void momentum_test() {
   }
 }
 
+
+template <int D> struct KeepRates {
+  std::vector<RateAccumulator<D>>* out;
+  void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const { (*out)[i] = acc; }
+};
+
+/// The fluid's terms over a jittered block of fluid with unequal masses above a layer of walls,
+/// once with the gather loop and once with the symmetric sweep: the same rates up to rounding,
+/// and the symmetric sweep's bit for bit the same on 1 or 3 threads and with a list built
+/// elsewhere within the skin.
+template <int D> void symmetric_sweep_test(bool variable_h) {
+  const double dx = 0.01, skin = 0.2 * dx;
+  std::mt19937 gen(variable_h ? 11 : 12);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  ParticleSet<D> P;
+  auto density = [&](const Vec<D>&) { return 1000.0 * (1.0 + 0.02 * u(gen)); };
+  add_block<D>(P, Vec<D>::Zero(), Vec<D>::Constant(8 * dx), dx, 1000.0 * std::pow(dx, D), density, Kind::fluid, 0);
+  const Index F = P.size();
+  Vec<D> wall_lo = Vec<D>::Zero(), wall_hi = Vec<D>::Constant(8 * dx);
+  wall_lo[up_axis<D>] = -3 * dx;
+  wall_hi[up_axis<D>] = -0.5 * dx;
+  add_block<D>(P, wall_lo, wall_hi, dx, 1000.0 * std::pow(dx, D), density, Kind::wall, 0);
+  const Index n = P.size();
+  const auto N = static_cast<std::size_t>(n);
+  std::vector<Vec<D>> v(N, Vec<D>::Zero());
+  std::vector<Real> p(N), volume(N), p_over_rho2(N), h(N, 1.3 * dx);
+  for (Index i = 0; i < n; ++i) {
+    if (i < F) {
+      for (int d = 0; d < D; ++d) P.position[i][d] += 0.3 * dx * u(gen), v[i][d] = u(gen);
+      P.mass[i] *= 1.0 + 0.4 * u(gen);
+    }
+    if (variable_h) h[i] = (1.3 + 0.4 * u(gen)) * dx;
+    p[i] = 2000.0 * u(gen);
+    volume[i] = P.mass[i] / P.density[i];
+    p_over_rho2[i] = p[i] / sq(P.density[i]);
+  }
+  ParticleFields<D> f{};
+  f.r = P.position.data(), f.v = v.data(), f.rho = P.density.data(), f.p = p.data(), f.m = P.mass.data();
+  f.h = h.data(), f.kind = P.kind.data(), f.volume = volume.data(), f.p_over_rho2 = p_over_rho2.data();
+  const Real h_max = *std::max_element(h.begin(), h.end());
+  auto list_at = [&](const std::vector<Vec<D>>& r) {
+    NeighborList<D> list(Vec<D>::Constant(-4 * dx), Vec<D>::Constant(10 * dx), 2.0 * h_max, skin);
+    if (variable_h) list.use_pair_cutoffs(h);
+    list.update(r, F);
+    return list;
+  };
+  const NeighborList<D> list = list_at(P.position);
+  Vec<D> gravity = Vec<D>::Zero();
+  gravity[up_axis<D>] = -9.81;
+  const auto terms = std::tuple(PressureForce<D>{}, Continuity<D>{}, LaminarViscosity<D>{1e-3},
+                                ArtificialViscosity<D>{0.5, 20.0, 0.0}, Xsph<D>{0.5, Kind::fluid}, Gravity<D>{gravity});
+  auto rates = [&](auto kernel, bool symmetric, const NeighborList<D>& neighbors) {
+    std::vector<RateAccumulator<D>> out(static_cast<std::size_t>(F));
+    auto pass = symmetric ? std::apply([&](const auto&... t) { return make_pass_of<SymmetricTermsPass, D>(0, F, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms)
+                          : std::apply([&](const auto&... t) { return make_pass<D>(0, F, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms);
+    pass->run(neighbors, f);
+    return out;
+  };
+  auto check = [&](auto kernel) {
+    const auto gathered = rates(kernel, false, list), symmetric = rates(kernel, true, list);
+    Real a_scale = 0.0, rho_scale = 0.0, shift_scale = 0.0;
+    for (const auto& r : gathered) {
+      a_scale = std::max(a_scale, r.dvdt.norm());
+      rho_scale = std::max(rho_scale, std::abs(r.drhodt));
+      shift_scale = std::max(shift_scale, r.xsph_shift.norm());
+    }
+    REQUIRE((a_scale > 0.0 && rho_scale > 0.0 && shift_scale > 0.0));
+    for (Index i = 0; i < F; ++i) {
+      CHECK((gathered[i].dvdt - symmetric[i].dvdt).norm() <= 1e-12 * a_scale);
+      CHECK(std::abs(gathered[i].drhodt - symmetric[i].drhodt) <= 1e-12 * rho_scale);
+      CHECK((gathered[i].xsph_shift - symmetric[i].xsph_shift).norm() <= 1e-12 * shift_scale);
+    }
+    // The same sums in the same order: on three threads, and from a list built at positions up to
+    // a quarter of the skin away (every pair within the support is listed either way).
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(3);
+    const auto threaded = rates(kernel, true, list);
+    omp_set_num_threads(before);
+    std::vector<Vec<D>> elsewhere = P.position;
+    for (Index i = 0; i < F; ++i)
+      for (int d = 0; d < D; ++d) elsewhere[i][d] += 0.5 * skin / std::sqrt(Real(D)) * u(gen);
+    const auto relisted = rates(kernel, true, list_at(elsewhere));
+    for (Index i = 0; i < F; ++i)
+      for (const auto* other : {&threaded, &relisted}) {
+        const RateAccumulator<D>& r = (*other)[std::size_t(i)];
+        REQUIRE((r.dvdt == symmetric[i].dvdt && r.drhodt == symmetric[i].drhodt && r.xsph_shift == symmetric[i].xsph_shift));
+      }
+  };
+  if (variable_h)
+    check(PairMeanSmoothing<D, CubicSpline<D>>{h.data()});
+  else
+    check(UniformSmoothing<CubicSpline<D>>{CubicSpline<D>(1.3 * dx)});
+  // A NaN position stops the sweep with a divergence, not a write out of its slabs.
+  P.position[3][0] = std::numeric_limits<Real>::quiet_NaN();
+  CHECK_THROWS_AS(rates(UniformSmoothing<CubicSpline<D>>{CubicSpline<D>(h_max)}, true, list), DivergenceError);
+}
 }  // namespace
 
 TEST_CASE("SPH gradient of a linear field is exact in the interior (2D)", "[sph]") { linear_gradient_test<2>(); }
@@ -214,6 +310,14 @@ TEST_CASE("the block schedule runs every index once, whatever the threads and bl
 
 TEST_CASE("pair forces conserve linear momentum (2D), also with variable smoothing lengths", "[sph]") { momentum_test<2>(); }
 TEST_CASE("pair forces conserve linear momentum (3D), also with variable smoothing lengths", "[sph]") { momentum_test<3>(); }
+
+TEST_CASE("the symmetric sweep gives the gather loop's rates, the same for any threads and list (2D)", "[sph]") {
+  symmetric_sweep_test<2>(false);
+  symmetric_sweep_test<2>(true);
+}
+TEST_CASE("the symmetric sweep gives the gather loop's rates, the same for any threads and list (3D)", "[sph]") {
+  symmetric_sweep_test<3>(false);
+}
 
 TEST_CASE("a uniform translation leaves the density unchanged", "[sph]") {
   Scene<2> s = random_fluid_scene<2>(5, true);

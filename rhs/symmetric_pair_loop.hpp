@@ -1,0 +1,156 @@
+#pragma once
+// Each pair of a range's particles evaluated once, its rates added onto both particles (the
+// pair forces are equal and opposite, the continuity sum is symmetric): half the pair work of
+// the gather loop (pair_loop.hpp), which evaluates every pair twice, once from each side.
+//
+// Deterministic and independent of the thread count: a pair is evaluated by its particle of
+// lower index (the list's higher neighbours of each particle). The particles are sorted into
+// slabs along x at least as wide as the longest listed pair, so a pair joins particles of one
+// slab or of two neighbouring ones, and the particles of slab k add onto slabs k - 1, k and k + 1
+// only. Slabs three apart then run in parallel without two threads writing one particle, in
+// three rounds (k mod 3 = 0, 1, 2); each slab's particles go in index order. Every particle's
+// sums are so taken in an order fixed by the state alone (the slabs come from the current
+// positions, not from those at the neighbour list's build), and a resumed run repeats them.
+// Against a filter of each list by slab, taking the list's upper half as it is was 1.xx faster
+// (docs/performance.md, fourteenth round).
+#include <cmath>
+#include <limits>
+#include <tuple>
+#include <vector>
+
+#include "rhs/pair_loop.hpp"
+
+namespace sphfsi {
+
+/// Particles [begin, end) sorted by slab: slab k spans x0 + [k w, (k + 1) w), x0 the smallest
+/// x of the range; index order within a slab (a counting sort).
+template <int D> class Slabs {
+ public:
+  void sort(const Vec<D>* r, Index begin, Index end, Real width) {
+    begin_ = begin;
+    Real x0 = std::numeric_limits<Real>::infinity();
+    for (Index i = begin; i < end; ++i) x0 = std::min(x0, r[i][0]);
+    slab_.resize(std::size_t(end - begin));
+    Index count = 0;
+    for (Index i = begin; i < end; ++i) {
+      const Real s = std::floor((r[i][0] - x0) / width);
+      // A NaN or runaway position: the run has diverged (and would overflow the slab index).
+      if (!(s >= 0.0 && s < 1e8)) throw DivergenceError("non-finite or runaway particle position");
+      slab_[std::size_t(i - begin)] = Index(s);
+      count = std::max(count, Index(s) + 1);
+    }
+    start_.assign(std::size_t(count) + 1, 0);
+    for (Index s : slab_) ++start_[std::size_t(s) + 1];
+    for (Index k = 0; k < count; ++k) start_[std::size_t(k) + 1] += start_[std::size_t(k)];
+    members_.resize(slab_.size());
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (Index i = begin; i < end; ++i) members_[std::size_t(fill_[std::size_t(slab(i))]++)] = i;
+  }
+
+  Index count() const { return Index(start_.size()) - 1; }
+  Index slab(Index i) const { return slab_[std::size_t(i - begin_)]; }
+  const Index* begin(Index k) const { return members_.data() + start_[std::size_t(k)]; }
+  const Index* end(Index k) const { return members_.data() + start_[std::size_t(k) + 1]; }
+
+ private:
+  Index begin_ = 0;
+  std::vector<Index> slab_, start_, members_, fill_;
+};
+
+/// The sums of the terms over every pair of particles [begin, end) inside the support, each
+/// pair once, onto sums[i - begin] for both of its particles (set to zero first). The terms'
+/// pair rates must have the form of PairFlux, unless a term says it does not act between
+/// particles of one kind.
+template <int D, class Smoothing, class... Terms>
+[[gnu::flatten]] void sum_pairs_symmetric(Index begin, Index end, const Slabs<D>& slabs,
+                                          const NeighborList<D>& neighbors, const Smoothing& kernel_in,
+                                          const ParticleFields<D>& f_in, PairSums<D>* sums, const Terms&... terms) {
+  auto check = [](const auto& term) {
+    using T = std::decay_t<decltype(term)>;
+    static_assert(!has_interact<D, T> || requires { requires !T::acts_between_one_kind; },
+                  "a term of a symmetric sweep needs a pair_flux, or to act on pairs of two kinds only");
+  };
+  (check(terms), ...);
+  const Smoothing kernel = kernel_in;  // local copies, as in gather_pairs
+  const ParticleFields<D> f = f_in;
+  const Index slab_count = slabs.count();
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (Index i = begin; i < end; ++i) sums[i - begin] = PairSums<D>{};
+    for (Index round = 0; round < 3; ++round) {
+      // The implicit barrier at the end of each loop keeps the rounds apart.
+#pragma omp for schedule(dynamic, 1)
+      for (Index k = round; k < slab_count; k += 3)
+        for (const Index* member = slabs.begin(k); member != slabs.end(k); ++member) {
+          const Index i = *member;
+          // The pairs i evaluates: its neighbours of higher index inside the range (begin = 0).
+          const Index* first = neighbors.higher(i);
+          const Index* last = tail_from(first, neighbors.end(i), end);
+          thread_local std::vector<NeighborGeom<D>> inside;
+          const std::size_t n = inside_support<D>(i, first, last - first, kernel, f, inside);
+          const NeighborGeom<D>* const geom = inside.data();
+          PairSums<D> acc;
+          for (std::size_t q = 0; q < n; ++q) {
+            const NeighborGeom<D>& ng = geom[q];
+            PairFlux<D> flux;
+            auto add = [&](const auto& term) {
+              if constexpr (has_pair_flux<D, std::decay_t<decltype(term)>>) term.pair_flux(i, ng.j, ng.g, f, flux);
+            };
+            (add(terms), ...);
+            add_flux_on_i<D>(flux, ng.j, f, acc);
+            add_flux_on_j<D>(flux, i, f, sums[ng.j - begin]);
+          }
+          sums[i - begin] += acc;
+        }
+    }
+  }
+}
+
+/// A store whose sums start from the symmetric sweep's (gather_pairs then adds the pairs with
+/// particles outside the sweep's range and the per-particle terms).
+template <int D, class Store> struct StartFromPairSums {
+  const PairSums<D>* sums;
+  Index begin;
+  Store store;
+  void start(Index i, RateAccumulator<D>& acc) const {
+    const PairSums<D>& s = sums[i - begin];
+    acc.dvdt = s.dvdt;
+    acc.drhodt = s.drhodt;
+    acc.xsph_shift = s.xsph_shift;
+  }
+  void operator()(Index i, const ParticleFields<D>& f, const RateAccumulator<D>& acc) const { store(i, f, acc); }
+};
+
+/// The pass of TermsPass with the pairs inside its range [0, end) evaluated once
+/// (sum_pairs_symmetric), and those with particles from `end` on gathered as before. Its range
+/// starts at particle 0 (the fluid comes first), so the rest of each list is one index range.
+template <int D, class Smoothing, class Store, class... Terms>
+struct SymmetricTermsPass final : PairPass<D> {
+  Index begin, end;
+  Smoothing kernel;
+  Store store;
+  std::tuple<Terms...> terms;
+  // Scratch of each run, kept for the next.
+  mutable Slabs<D> slabs;
+  mutable std::vector<PairSums<D>> sums;
+
+  SymmetricTermsPass(Index b, Index e, Smoothing k, Store s, std::tuple<Terms...> t)
+      : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {
+    if (begin != 0) throw std::logic_error("a symmetric pass covers particles from 0 on");
+  }
+
+  void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const override {
+    // Wider than any listed pair now: listed within cutoff + skin, each particle since moved
+    // by at most skin / 2.
+    slabs.sort(f.r, begin, end, neighbors.cutoff() + 2.0 * neighbors.skin());
+    sums.resize(std::size_t(end - begin));
+    std::apply([&](const auto&... t) {
+      sum_pairs_symmetric<D>(begin, end, slabs, neighbors, kernel, f, sums.data(), t...);
+      gather_pairs<D>(begin, end, NeighborRange{end}, neighbors, kernel, f,
+                      StartFromPairSums<D, Store>{sums.data(), begin, store}, t...);
+    }, terms);
+  }
+};
+
+}  // namespace sphfsi
