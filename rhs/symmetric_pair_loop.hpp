@@ -5,7 +5,7 @@
 //
 // Deterministic and independent of the thread count: a pair is evaluated by its particle of
 // lower index (the list's higher neighbours of each particle). The particles are sorted into
-// slabs along x at least as wide as the longest listed pair, so a pair joins particles of one
+// slabs along one axis at least as wide as the longest listed pair, so a pair joins particles of one
 // slab or of two neighbouring ones, and the particles of slab k add onto slabs k - 1, k and k + 1
 // only. Slabs three apart then run in parallel without two threads writing one particle, in
 // three rounds (k mod 3 = 0, 1, 2); each slab's particles go in index order. Every particle's
@@ -22,20 +22,25 @@
 
 namespace sphfsi {
 
-/// Particles [begin, end) sorted by slab: slab k spans x0 + [k w, (k + 1) w), x0 the smallest
-/// x of the range; index order within a slab (a counting sort).
+/// Particles [begin, end) sorted by slab: slab k spans x0 + [k w, (k + 1) w) along the axis in
+/// which the range extends furthest (more slabs share the threads' work more evenly), x0 the
+/// range's lowest coordinate on it; index order within a slab (a counting sort).
 template <int D> class Slabs {
  public:
   void sort(const Vec<D>* r, Index begin, Index end, Real width) {
     begin_ = begin;
-    Real x0 = std::numeric_limits<Real>::infinity();
-    for (Index i = begin; i < end; ++i) x0 = std::min(x0, r[i][0]);
+    Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
+    for (Index i = begin; i < end; ++i) lo = lo.cwiseMin(r[i]), hi = hi.cwiseMax(r[i]);
+    int axis = 0;
+    for (int d = 1; d < D; ++d)
+      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+    const Real x0 = lo[axis];
     slab_.resize(std::size_t(end - begin));
     Index count = 0;
     for (Index i = begin; i < end; ++i) {
-      const Real s = std::floor((r[i][0] - x0) / width);
+      const Real s = std::floor((r[i][axis] - x0) / width);
       // A NaN or runaway position: the run has diverged (and would overflow the slab index).
-      if (!(s >= 0.0 && s < 1e8)) throw DivergenceError("non-finite or runaway particle position");
+      if (!(s < 1e8 && r[i].allFinite())) throw DivergenceError("non-finite or runaway particle position");
       slab_[std::size_t(i - begin)] = Index(s);
       count = std::max(count, Index(s) + 1);
     }
@@ -44,21 +49,31 @@ template <int D> class Slabs {
     for (Index k = 0; k < count; ++k) start_[std::size_t(k) + 1] += start_[std::size_t(k)];
     members_.resize(slab_.size());
     fill_.assign(start_.begin(), start_.end() - 1);
-    for (Index i = begin; i < end; ++i) members_[std::size_t(fill_[std::size_t(slab(i))]++)] = i;
+    slot_.resize(slab_.size());
+    for (Index i = begin; i < end; ++i) {
+      const Index at = fill_[std::size_t(slab(i))]++;
+      members_[std::size_t(at)] = i;
+      slot_[std::size_t(i - begin)] = at;
+    }
   }
 
   Index count() const { return Index(start_.size()) - 1; }
   Index slab(Index i) const { return slab_[std::size_t(i - begin_)]; }
+  /// Where particle i comes in slab order.
+  Index slot(Index i) const { return slot_[std::size_t(i - begin_)]; }
   const Index* begin(Index k) const { return members_.data() + start_[std::size_t(k)]; }
   const Index* end(Index k) const { return members_.data() + start_[std::size_t(k) + 1]; }
 
  private:
   Index begin_ = 0;
-  std::vector<Index> slab_, start_, members_, fill_;
+  std::vector<Index> slab_, slot_, start_, members_, fill_;
 };
 
 /// The sums of the terms over every pair of particles [begin, end) inside the support, each
-/// pair once, onto sums[i - begin] for both of its particles (set to zero first). The terms'
+/// pair once, onto sums[slabs.slot(i)] for both of its particles (set to zero first). Stored in
+/// slab order, so two threads' slabs hold their sums in separate cache lines: in particle order
+/// the particles of neighbouring slabs share lines (a lattice stored row by row), and two
+/// threads writing them were slower than one (docs/performance.md, fourteenth round). The terms'
 /// pair rates must have the form of PairFlux, unless a term says it does not act between
 /// particles of one kind.
 template <int D, class Smoothing, class... Terms>
@@ -77,7 +92,7 @@ template <int D, class Smoothing, class... Terms>
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
-    for (Index i = begin; i < end; ++i) sums[i - begin] = PairSums<D>{};
+    for (Index k = 0; k < end - begin; ++k) sums[k] = PairSums<D>{};
     for (Index round = 0; round < 3; ++round) {
       // The implicit barrier at the end of each loop keeps the rounds apart.
 #pragma omp for schedule(dynamic, 1)
@@ -99,9 +114,9 @@ template <int D, class Smoothing, class... Terms>
             };
             (add(terms), ...);
             add_flux_on_i<D>(flux, ng.j, f, acc);
-            add_flux_on_j<D>(flux, i, f, sums[ng.j - begin]);
+            add_flux_on_j<D>(flux, i, f, sums[slabs.slot(ng.j)]);
           }
-          sums[i - begin] += acc;
+          sums[member - slabs.begin(0)] += acc;
         }
     }
   }
@@ -110,11 +125,11 @@ template <int D, class Smoothing, class... Terms>
 /// A store whose sums start from the symmetric sweep's (gather_pairs then adds the pairs with
 /// particles outside the sweep's range and the per-particle terms).
 template <int D, class Store> struct StartFromPairSums {
-  const PairSums<D>* sums;
-  Index begin;
+  const PairSums<D>* sums;  // in slab order
+  const Slabs<D>* slabs;
   Store store;
   void start(Index i, RateAccumulator<D>& acc) const {
-    const PairSums<D>& s = sums[i - begin];
+    const PairSums<D>& s = sums[slabs->slot(i)];
     acc.dvdt = s.dvdt;
     acc.drhodt = s.drhodt;
     acc.xsph_shift = s.xsph_shift;
@@ -148,7 +163,7 @@ struct SymmetricTermsPass final : PairPass<D> {
     std::apply([&](const auto&... t) {
       sum_pairs_symmetric<D>(begin, end, slabs, neighbors, kernel, f, sums.data(), t...);
       gather_pairs<D>(begin, end, NeighborRange{end}, neighbors, kernel, f,
-                      StartFromPairSums<D, Store>{sums.data(), begin, store}, t...);
+                      StartFromPairSums<D, Store>{sums.data(), &slabs, store}, t...);
     }, terms);
   }
 };
