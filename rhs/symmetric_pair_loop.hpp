@@ -11,8 +11,8 @@
 // three rounds (k mod 3 = 0, 1, 2); each slab's particles go in index order. Every particle's
 // sums are so taken in an order fixed by the state alone (the slabs come from the current
 // positions, not from those at the neighbour list's build), and a resumed run repeats them.
-// Against a filter of each list by slab, taking the list's upper half as it is was 1.xx faster
-// (docs/performance.md, fourteenth round).
+// Owning pairs by slab instead needed a filter of each list, which cost as much as the
+// evaluations it saved (docs/performance.md, fourteenth round).
 #include <cmath>
 #include <limits>
 #include <tuple>
