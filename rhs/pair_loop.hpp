@@ -1,5 +1,8 @@
 #pragma once
-// The one gather loop over neighbour pairs. Each term is a small struct with
+// The gather loop over neighbour pairs. Each term is a small struct with a pair rate, either
+//   void pair_flux(Index i, Index j, const PairGeom<D>&, const ParticleFields<D>&, PairFlux<D>&) const
+// (the equal-and-opposite form, which the symmetric sweep of symmetric_pair_loop.hpp can evaluate
+// once for both particles; pair_geometry.hpp) or
 //   void interact(Index i, Index j, const PairGeom<D>&, const ParticleFields<D>&, RateAccumulator<D>&) const
 // and optionally
 //   void finish(Index i, const ParticleFields<D>&, RateAccumulator<D>&) const
@@ -85,8 +88,9 @@ inline constexpr bool has_interact =
     };
 
 /// Where the neighbours of a list [first, last) sorted by index reach `index`. Scanned back from
-/// the end: for the few at the tail (a fluid particle's walls and solid) that is cheaper than a
-/// bisection, whose branches the CPU mispredicts (docs/performance.md, fourteenth round).
+/// the end, for the few at the tail (a fluid particle's walls and solid): two bisections per
+/// particle, whose branches the CPU mispredicts, took about a tenth of the symmetric sweep's
+/// first version in the profile (docs/performance.md, fourteenth round).
 inline const Index* tail_from(const Index* first, const Index* last, Index index) {
   while (last != first && last[-1] >= index) --last;
   return last;
@@ -169,10 +173,9 @@ template <int D, class Smoothing, class Store, class... Terms>
     const Index i = Index(particle);
     const Index* first = neighbors.begin(i);
     const Index* last = neighbors.end(i);
-    if (from.everything()) {
-    } else if (from.end == std::numeric_limits<Index>::max()) {
+    if (!from.everything() && from.end == std::numeric_limits<Index>::max()) {
       first = tail_from(first, last, from.begin);
-    } else {
+    } else if (!from.everything()) {
       first = std::lower_bound(first, last, from.begin);
       last = std::lower_bound(first, last, from.end);
     }

@@ -28,6 +28,9 @@ void check_against_brute_force(const NeighborList<D>& list, const std::vector<Ve
   for (Index i = 0; i < n; ++i) {
     std::set<Index> listed(list.begin(i), list.end(i));
     REQUIRE(std::is_sorted(list.begin(i), list.end(i)));
+    // The upper half (each pair once, for the symmetric sweep) starts at the first higher index.
+    REQUIRE((list.higher(i) >= list.begin(i) && list.higher(i) <= list.end(i)));
+    for (const Index* p = list.begin(i); p != list.end(i); ++p) REQUIRE((*p > i) == (p >= list.higher(i)));
     for (Index j = 0; j < n; ++j) {
       if (j == i) continue;
       const double d = (r[i] - r[j]).norm();
