@@ -5,9 +5,9 @@
 //
 // Deterministic and independent of the thread count: a pair is evaluated by its particle of
 // lower index (the list's higher neighbours of each particle). The particles are sorted into
-// slabs along one axis at least as wide as the longest listed pair, so a pair joins particles of one
-// slab or of two neighbouring ones, and the particles of slab k add onto slabs k - 1, k and k + 1
-// only. Slabs three apart then run in parallel without two threads writing one particle, in
+// slabs along one axis at least as wide as the longest listed pair, so a pair joins particles of
+// one slab or of two neighbouring ones, and the particles of slab k add onto slabs k - 1, k and
+// k + 1 only. Slabs three apart then run in parallel without two threads writing one particle, in
 // three rounds (k mod 3 = 0, 1, 2); each slab's particles go in index order. Every particle's
 // sums are so taken in an order fixed by the state alone (the slabs come from the current
 // positions, not from those at the neighbour list's build), and a resumed run repeats them.
@@ -99,7 +99,7 @@ template <int D, class Smoothing, class... Terms>
       for (Index k = round; k < slab_count; k += 3)
         for (const Index* member = slabs.begin(k); member != slabs.end(k); ++member) {
           const Index i = *member;
-          // The pairs i evaluates: its neighbours of higher index inside the range (begin = 0).
+          // The pairs i evaluates: its neighbours of higher index (so at least begin) below end.
           const Index* first = neighbors.higher(i);
           const Index* last = tail_from(first, neighbors.end(i), end);
           thread_local std::vector<NeighborGeom<D>> inside;
