@@ -35,11 +35,10 @@ template <int D> struct ArtificialStress {
   Real inv_W_l0;  // 1 / W(l0)
   Real exponent;  // n
 
-  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
-                RateAccumulator<D>& acc) const {
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) const {
     const Real fij = g.W_ij * inv_W_l0;
     const Real fn = exponent == 4.0 ? sq(sq(fij)) : std::pow(fij, exponent);
-    acc.dvdt.noalias() += f.m[j] * fn * (f.artificial_stress[i] + f.artificial_stress[j]) * g.gradW_ij;
+    flux.force.noalias() += fn * (f.artificial_stress[i] + f.artificial_stress[j]) * g.gradW_ij;
   }
 };
 

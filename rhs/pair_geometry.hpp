@@ -1,6 +1,7 @@
 #pragma once
 // What every pair term reads: the particle fields of the current state and the geometry of one
 // pair, computed once per pair by the pair loop.
+#include <type_traits>
 #include <vector>
 
 #include "src/core/types.hpp"
@@ -68,6 +69,13 @@ template <int D> struct PairFlux {
   Real divergence = 0.0;              // (v_i - v_j) . gradW_ij [m^-D s^-1]
   Vec<D> smoothing = Vec<D>::Zero();  // XSPH shift per kg of the other particle
 };
+/// PairFlux with the pair's part of a solid's velocity gradient, weighed as the divergence is:
+///   L_i += V_j velocity_gradient,  L_j += V_i velocity_gradient
+/// A term whose pair_flux takes a SolidPairFlux (VelocityGradient) makes the loops carry it; the
+/// fluid's loops carry the plain PairFlux and do not weigh or store the tensor.
+template <int D> struct SolidPairFlux : PairFlux<D> {
+  Mat<D> velocity_gradient = Mat<D>::Zero();  // -(v_i - v_j) (x) gradW_ij [m^-D s^-1]
+};
 
 /// What a symmetric sweep adds onto the second particle of a pair (the rates of PairFlux).
 template <int D> struct PairSums {
@@ -81,33 +89,55 @@ template <int D> struct PairSums {
     return *this;
   }
 };
+/// The same for SolidPairFlux.
+template <int D> struct SolidPairSums : PairSums<D> {
+  Mat<D> velocity_gradient = Mat<D>::Zero();
+  SolidPairSums& operator+=(const SolidPairSums& o) {
+    PairSums<D>::operator+=(o);
+    velocity_gradient += o.velocity_gradient;
+    return *this;
+  }
+};
 
 /// i's rates from its pair with j.
-template <int D, class Acc> void add_flux_on_i(const PairFlux<D>& flux, Index j, const ParticleFields<D>& f, Acc& acc) {
+template <int D, class Flux, class Acc> void add_flux_on_i(const Flux& flux, Index j, const ParticleFields<D>& f, Acc& acc) {
   acc.dvdt += f.m[j] * flux.force;
   acc.drhodt += f.volume[j] * flux.divergence;
   acc.xsph_shift += f.m[j] * flux.smoothing;
+  if constexpr (std::is_same_v<Flux, SolidPairFlux<D>>) acc.velocity_gradient += f.volume[j] * flux.velocity_gradient;
 }
 /// j's rates from its pair with i.
-template <int D, class Acc> void add_flux_on_j(const PairFlux<D>& flux, Index i, const ParticleFields<D>& f, Acc& acc) {
+template <int D, class Flux, class Acc> void add_flux_on_j(const Flux& flux, Index i, const ParticleFields<D>& f, Acc& acc) {
   acc.dvdt -= f.m[i] * flux.force;
   acc.drhodt += f.volume[i] * flux.divergence;
   acc.xsph_shift -= f.m[i] * flux.smoothing;
+  if constexpr (std::is_same_v<Flux, SolidPairFlux<D>>) acc.velocity_gradient += f.volume[i] * flux.velocity_gradient;
 }
 
-/// Whether a term's pair rate has the form of PairFlux.
+/// Whether a term's pair rate has the form of PairFlux (or of SolidPairFlux).
 template <int D, class Term>
 inline constexpr bool has_pair_flux =
-    requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) {
+    requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, SolidPairFlux<D>& flux) {
       t.pair_flux(0, 0, g, f, flux);
     };
+/// Whether it needs SolidPairFlux's tensor.
+template <int D, class Term>
+inline constexpr bool needs_solid_flux =
+    has_pair_flux<D, Term> && !requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) {
+      t.pair_flux(0, 0, g, f, flux);
+    };
+/// The flux that the pair loops sum a set of terms into, and the symmetric sweep's sums of it.
+template <int D, class... Terms>
+using PairFluxOf = std::conditional_t<(needs_solid_flux<D, Terms> || ...), SolidPairFlux<D>, PairFlux<D>>;
+template <int D, class Flux>
+using PairSumsOf = std::conditional_t<std::is_same_v<Flux, SolidPairFlux<D>>, SolidPairSums<D>, PairSums<D>>;
 
 /// A term's rate onto i from neighbour j, whichever of the two forms it has.
 template <int D, class Term>
 void interact_on_i(const Term& term, Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                    RateAccumulator<D>& acc) {
   if constexpr (has_pair_flux<D, Term>) {
-    PairFlux<D> flux;
+    PairFluxOf<D, Term> flux;
     term.pair_flux(i, j, g, f, flux);
     add_flux_on_i<D>(flux, j, f, acc);
   } else {

@@ -2,7 +2,7 @@
 // The gather loop over neighbour pairs. Each term is a small struct with a pair rate, either
 //   void pair_flux(Index i, Index j, const PairGeom<D>&, const ParticleFields<D>&, PairFlux<D>&) const
 // (the equal-and-opposite form, which the symmetric sweep of symmetric_pair_loop.hpp can evaluate
-// once for both particles; pair_geometry.hpp) or
+// once for both particles; pair_geometry.hpp; a solid's velocity gradient takes a SolidPairFlux) or
 //   void interact(Index i, Index j, const PairGeom<D>&, const ParticleFields<D>&, RateAccumulator<D>&) const
 // and optionally
 //   void finish(Index i, const ParticleFields<D>&, RateAccumulator<D>&) const
@@ -189,7 +189,7 @@ template <int D, class Smoothing, class Store, class... Terms>
     for (std::size_t k = 0; k < n; ++k) {
       const NeighborGeom<D>& ng = inside[k];
       if constexpr (any_flux) {
-        PairFlux<D> flux;
+        PairFluxOf<D, Terms...> flux;
         auto add = [&](const auto& term) {
           if constexpr (has_pair_flux<D, std::decay_t<decltype(term)>>) term.pair_flux(i, ng.j, ng.g, f, flux);
         };

@@ -13,12 +13,11 @@ namespace sphfsi {
 /// without a reaction and drove the elastic gate unstable; docs/validation.md.) Walls do not act
 /// on the solid.
 template <int D> struct SolidStressForce {
-  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
-                RateAccumulator<D>& acc) const {
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) const {
     if (f.kind[j] == Kind::solid)
-      acc.dvdt.noalias() += f.m[j] * (f.stress_over_rho2[i] + f.stress_over_rho2[j]) * g.gradW_ij;
+      flux.force.noalias() += (f.stress_over_rho2[i] + f.stress_over_rho2[j]) * g.gradW_ij;
     else if (f.kind[j] == Kind::fluid)
-      acc.dvdt.noalias() -= f.m[j] * (f.p_over_rho2[i] + f.p_over_rho2[j]) * g.gradW_ij;
+      flux.force.noalias() -= (f.p_over_rho2[i] + f.p_over_rho2[j]) * g.gradW_ij;
   }
 };
 

@@ -309,7 +309,9 @@ template <int D> class SphRhs final : public OdeSystem {
             s.particles.density.data(), std::move(initial), JaumannStressRate<D>{s.solid.shear_modulus},
             when(Term::artificial_viscosity, viscosity), xsph);
       } else {
-        solid_internal_pass_ = make_pass<D>(
+        // Each solid pair evaluated once, as the fluid's (the stress force, the artificial stress
+        // and viscosity are equal and opposite, the velocity gradient's pair part is the same).
+        solid_internal_pass_ = make_pass_of<SymmetricTermsPass, D>(
             F, M, kernel, StoreSolidRates<D>{&target_},
             std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
             when(Term::continuity, Continuity<D>{}),

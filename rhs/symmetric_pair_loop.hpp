@@ -15,7 +15,9 @@
 // evaluations it saved (docs/performance.md, fourteenth round).
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "rhs/pair_loop.hpp"
@@ -79,7 +81,10 @@ template <int D> class Slabs {
 template <int D, class Smoothing, class... Terms>
 [[gnu::flatten]] void sum_pairs_symmetric(Index begin, Index end, const Slabs<D>& slabs,
                                           const NeighborList<D>& neighbors, const Smoothing& kernel_in,
-                                          const ParticleFields<D>& f_in, PairSums<D>* sums, const Terms&... terms) {
+                                          const ParticleFields<D>& f_in,
+                                          PairSumsOf<D, PairFluxOf<D, Terms...>>* sums, const Terms&... terms) {
+  using Flux = PairFluxOf<D, Terms...>;
+  using Sums = PairSumsOf<D, Flux>;
   auto check = [](const auto& term) {
     using T = std::decay_t<decltype(term)>;
     static_assert(!has_interact<D, T> || requires { requires !T::acts_between_one_kind; },
@@ -92,7 +97,7 @@ template <int D, class Smoothing, class... Terms>
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
-    for (Index k = 0; k < end - begin; ++k) sums[k] = PairSums<D>{};
+    for (Index k = 0; k < end - begin; ++k) sums[k] = Sums{};
     for (Index round = 0; round < 3; ++round) {
       // The implicit barrier at the end of each loop keeps the rounds apart.
 #pragma omp for schedule(dynamic, 1)
@@ -105,10 +110,10 @@ template <int D, class Smoothing, class... Terms>
           thread_local std::vector<NeighborGeom<D>> inside;
           const std::size_t n = inside_support<D>(i, first, last - first, kernel, f, inside);
           const NeighborGeom<D>* const geom = inside.data();
-          PairSums<D> acc;
+          Sums acc;
           for (std::size_t q = 0; q < n; ++q) {
             const NeighborGeom<D>& ng = geom[q];
-            PairFlux<D> flux;
+            Flux flux;
             auto add = [&](const auto& term) {
               if constexpr (has_pair_flux<D, std::decay_t<decltype(term)>>) term.pair_flux(i, ng.j, ng.g, f, flux);
             };
@@ -124,46 +129,50 @@ template <int D, class Smoothing, class... Terms>
 
 /// A store whose sums start from the symmetric sweep's (gather_pairs then adds the pairs with
 /// particles outside the sweep's range and the per-particle terms).
-template <int D, class Store> struct StartFromPairSums {
-  const PairSums<D>* sums;  // in slab order
+template <int D, class Sums, class Store> struct StartFromPairSums {
+  const Sums* sums;  // in slab order
   const Slabs<D>* slabs;
   Store store;
   void start(Index i, RateAccumulator<D>& acc) const {
-    const PairSums<D>& s = sums[slabs->slot(i)];
+    const Sums& s = sums[slabs->slot(i)];
     acc.dvdt = s.dvdt;
     acc.drhodt = s.drhodt;
     acc.xsph_shift = s.xsph_shift;
+    if constexpr (std::is_same_v<Sums, SolidPairSums<D>>) acc.velocity_gradient = s.velocity_gradient;
   }
   void operator()(Index i, const ParticleFields<D>& f, const RateAccumulator<D>& acc) const { store(i, f, acc); }
 };
 
-/// The pass of TermsPass with the pairs inside its range [0, end) evaluated once
-/// (sum_pairs_symmetric), and those with particles from `end` on gathered as before. Its range
-/// starts at particle 0 (the fluid comes first), so the rest of each list is one index range.
+/// The pass of TermsPass with the pairs inside its range [begin, end) evaluated once
+/// (sum_pairs_symmetric), and those with the neighbours from `end` on that its neighbour range
+/// takes gathered as before. That range starts at `begin`, so the rest of each list is one index
+/// range: the fluid's pass (from particle 0, every neighbour: walls and solid gathered) and the
+/// solid's own stress waves (its solid neighbours alone: nothing gathered).
 template <int D, class Smoothing, class Store, class... Terms>
 struct SymmetricTermsPass final : PairPass<D> {
+  using Sums = PairSumsOf<D, PairFluxOf<D, Terms...>>;
   Index begin, end;
   Smoothing kernel;
   Store store;
   std::tuple<Terms...> terms;
   // Scratch of each run, kept for the next.
   mutable Slabs<D> slabs;
-  mutable std::vector<PairSums<D>> sums;
+  mutable std::vector<Sums> sums;
 
   SymmetricTermsPass(Index b, Index e, Smoothing k, Store s, std::tuple<Terms...> t)
-      : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {
-    if (begin != 0) throw std::logic_error("a symmetric pass covers particles from 0 on");
-  }
+      : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {}
 
   void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const override {
+    if (this->neighbors.begin != begin)
+      throw std::logic_error("a symmetric pass takes the neighbours of its own range and of those after it");
     // Wider than any listed pair now: listed within cutoff + skin, each particle since moved
     // by at most skin / 2.
     slabs.sort(f.r, begin, end, neighbors.cutoff() + 2.0 * neighbors.skin());
     sums.resize(std::size_t(end - begin));
     std::apply([&](const auto&... t) {
       sum_pairs_symmetric<D>(begin, end, slabs, neighbors, kernel, f, sums.data(), t...);
-      gather_pairs<D>(begin, end, NeighborRange{end}, neighbors, kernel, f,
-                      StartFromPairSums<D, Store>{sums.data(), &slabs, store}, t...);
+      gather_pairs<D>(begin, end, NeighborRange{end, this->neighbors.end}, neighbors, kernel, f,
+                      StartFromPairSums<D, Sums, Store>{sums.data(), &slabs, store}, t...);
     }, terms);
   }
 };

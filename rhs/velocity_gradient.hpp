@@ -11,9 +11,8 @@ namespace sphfsi {
 /// density rate the same way: Continuity has gathered -tr(L_i) over these neighbours (Eq. 18's
 /// sum is exactly that) and multiplies by rho_i after this, so drho_i/dt = -rho_i tr(C-corrected L_i).
 template <int D> struct VelocityGradient {
-  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
-                RateAccumulator<D>& acc) const {
-    acc.velocity_gradient.noalias() -= f.volume[j] * (f.v[i] - f.v[j]) * g.gradW_ij.transpose();
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, SolidPairFlux<D>& flux) const {
+    flux.velocity_gradient.noalias() -= (f.v[i] - f.v[j]) * g.gradW_ij.transpose();
   }
   void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     if (!f.kernel_correction) return;

@@ -134,19 +134,23 @@ template <int D> struct KeepRates {
   void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const { (*out)[i] = acc; }
 };
 
-/// The fluid's terms over a jittered block of fluid with unequal masses above a layer of walls,
-/// once with the gather loop and once with the symmetric sweep: the same rates up to rounding,
-/// and the symmetric sweep's bit for bit the same on 1 or 3 threads and with a list built
-/// elsewhere within the skin.
-template <int D> void symmetric_sweep_test(bool variable_h) {
+/// The fluid's terms over a jittered block of fluid with unequal masses above a layer of walls
+/// (or the solid's own terms over a block of solid beside that fluid), once with the gather loop
+/// and once with the symmetric sweep: the same rates up to rounding, and the symmetric sweep's bit
+/// for bit the same on 1 or 3 threads and with a list built elsewhere within the skin.
+template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) {
   const double dx = 0.01, skin = 0.2 * dx;
-  std::mt19937 gen(variable_h ? 11 : 12);
+  std::mt19937 gen(variable_h ? 11 : solid ? 13 : 12);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   ParticleSet<D> P;
   auto density = [&](const Vec<D>&) { return 1000.0 * (1.0 + 0.02 * u(gen)); };
   add_block<D>(P, Vec<D>::Zero(), Vec<D>::Constant(8 * dx), dx, 1000.0 * std::pow(dx, D), density, Kind::fluid, 0);
   const Index F = P.size();
-  Vec<D> wall_lo = Vec<D>::Zero(), wall_hi = Vec<D>::Constant(8 * dx);
+  Vec<D> beside = Vec<D>::Zero();
+  beside[0] = 8 * dx;
+  if (solid) add_block<D>(P, beside, beside + Vec<D>::Constant(8 * dx), dx, 1000.0 * std::pow(dx, D), density, Kind::solid, 0);
+  const Index M = P.size();
+  Vec<D> wall_lo = Vec<D>::Zero(), wall_hi = Vec<D>::Constant(8 * dx) + beside;
   wall_lo[up_axis<D>] = -3 * dx;
   wall_hi[up_axis<D>] = -0.5 * dx;
   add_block<D>(P, wall_lo, wall_hi, dx, 1000.0 * std::pow(dx, D), density, Kind::wall, 0);
@@ -154,8 +158,9 @@ template <int D> void symmetric_sweep_test(bool variable_h) {
   const auto N = static_cast<std::size_t>(n);
   std::vector<Vec<D>> v(N, Vec<D>::Zero());
   std::vector<Real> p(N), volume(N), p_over_rho2(N), h(N, 1.3 * dx);
+  std::vector<Mat<D>> deviatoric(N, Mat<D>::Zero()), stress_over_rho2(N, Mat<D>::Zero()), artificial_stress(N, Mat<D>::Zero());
   for (Index i = 0; i < n; ++i) {
-    if (i < F) {
+    if (i < M) {
       for (int d = 0; d < D; ++d) P.position[i][d] += 0.3 * dx * u(gen), v[i][d] = u(gen);
       P.mass[i] *= 1.0 + 0.4 * u(gen);
     }
@@ -163,42 +168,67 @@ template <int D> void symmetric_sweep_test(bool variable_h) {
     p[i] = 2000.0 * u(gen);
     volume[i] = P.mass[i] / P.density[i];
     p_over_rho2[i] = p[i] / sq(P.density[i]);
+    if (i < F || i >= M) continue;
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b <= a; ++b) deviatoric[i](a, b) = deviatoric[i](b, a) = 5000.0 * u(gen);
+    const Mat<D> sigma = deviatoric[i] - p[i] * Mat<D>::Identity();
+    stress_over_rho2[i] = sigma / sq(P.density[i]);
+    artificial_stress[i] = artificial_stress_tensor<D>(sigma, P.density[i], 0.3);
   }
   ParticleFields<D> f{};
   f.r = P.position.data(), f.v = v.data(), f.rho = P.density.data(), f.p = p.data(), f.m = P.mass.data();
   f.h = h.data(), f.kind = P.kind.data(), f.volume = volume.data(), f.p_over_rho2 = p_over_rho2.data();
+  f.deviatoric = deviatoric.data(), f.stress_over_rho2 = stress_over_rho2.data(), f.artificial_stress = artificial_stress.data();
   const Real h_max = *std::max_element(h.begin(), h.end());
   auto list_at = [&](const std::vector<Vec<D>>& r) {
-    NeighborList<D> list(Vec<D>::Constant(-4 * dx), Vec<D>::Constant(10 * dx), 2.0 * h_max, skin);
+    NeighborList<D> list(Vec<D>::Constant(-4 * dx), Vec<D>::Constant(18 * dx), 2.0 * h_max, skin);
     if (variable_h) list.use_pair_cutoffs(h);
-    list.update(r, F);
+    list.update(r, M);
     return list;
   };
   const NeighborList<D> list = list_at(P.position);
   Vec<D> gravity = Vec<D>::Zero();
   gravity[up_axis<D>] = -9.81;
-  const auto terms = std::tuple(PressureForce<D>{}, Continuity<D>{}, LaminarViscosity<D>{1e-3},
-                                ArtificialViscosity<D>{0.5, 20.0, 0.0}, Xsph<D>{0.5, Kind::fluid}, Gravity<D>{gravity});
-  auto rates = [&](auto kernel, bool symmetric, const NeighborList<D>& neighbors) {
-    std::vector<RateAccumulator<D>> out(static_cast<std::size_t>(F));
-    auto pass = symmetric ? std::apply([&](const auto&... t) { return make_pass_of<SymmetricTermsPass, D>(0, F, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms)
-                          : std::apply([&](const auto&... t) { return make_pass<D>(0, F, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms);
+  // The pass's particles and the neighbours it takes: the fluid and all, or the solid and itself.
+  const Index begin = solid ? F : 0, end = solid ? M : F;
+  const NeighborRange from = solid ? NeighborRange{F, M} : NeighborRange{};
+  const auto fluid_terms = std::tuple(PressureForce<D>{}, Continuity<D>{}, LaminarViscosity<D>{1e-3},
+                                      ArtificialViscosity<D>{0.5, 20.0, 0.0}, Xsph<D>{0.5, Kind::fluid}, Gravity<D>{gravity});
+  const auto solid_terms = std::tuple(SolidStressForce<D>{}, VelocityGradient<D>{}, JaumannStressRate<D>{1e6}, Continuity<D>{},
+                                      ArtificialStress<D>{30.0, 4.0}, ArtificialViscosity<D>{0.5, 20.0, 60.0},
+                                      Xsph<D>{0.5, Kind::solid});
+  auto rates_of = [&](const auto& terms, auto kernel, bool symmetric, const NeighborList<D>& neighbors) {
+    std::vector<RateAccumulator<D>> out(N);
+    auto pass = symmetric ? std::apply([&](const auto&... t) { return make_pass_of<SymmetricTermsPass, D>(begin, end, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms)
+                          : std::apply([&](const auto&... t) { return make_pass<D>(begin, end, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms);
+    pass->neighbors = from;
     pass->run(neighbors, f);
     return out;
   };
+  auto rates = [&](auto kernel, bool symmetric, const NeighborList<D>& neighbors) {
+    return solid ? rates_of(solid_terms, kernel, symmetric, neighbors) : rates_of(fluid_terms, kernel, symmetric, neighbors);
+  };
   auto check = [&](auto kernel) {
     const auto gathered = rates(kernel, false, list), symmetric = rates(kernel, true, list);
-    Real a_scale = 0.0, rho_scale = 0.0, shift_scale = 0.0;
-    for (const auto& r : gathered) {
+    Real a_scale = 0.0, rho_scale = 0.0, shift_scale = 0.0, L_scale = 0.0, S_scale = 0.0;
+    for (Index i = begin; i < end; ++i) {
+      const RateAccumulator<D>& r = gathered[std::size_t(i)];
       a_scale = std::max(a_scale, r.dvdt.norm());
       rho_scale = std::max(rho_scale, std::abs(r.drhodt));
       shift_scale = std::max(shift_scale, r.xsph_shift.norm());
+      L_scale = std::max(L_scale, r.velocity_gradient.norm());
+      S_scale = std::max(S_scale, r.dSdt.norm());
     }
     REQUIRE((a_scale > 0.0 && rho_scale > 0.0 && shift_scale > 0.0));
-    for (Index i = 0; i < F; ++i) {
-      CHECK((gathered[i].dvdt - symmetric[i].dvdt).norm() <= 1e-12 * a_scale);
-      CHECK(std::abs(gathered[i].drhodt - symmetric[i].drhodt) <= 1e-12 * rho_scale);
-      CHECK((gathered[i].xsph_shift - symmetric[i].xsph_shift).norm() <= 1e-12 * shift_scale);
+    REQUIRE((L_scale > 0.0 && S_scale > 0.0) == solid);
+    for (Index i = begin; i < end; ++i) {
+      const RateAccumulator<D>& g = gathered[std::size_t(i)];
+      const RateAccumulator<D>& s = symmetric[std::size_t(i)];
+      CHECK((g.dvdt - s.dvdt).norm() <= 1e-12 * a_scale);
+      CHECK(std::abs(g.drhodt - s.drhodt) <= 1e-12 * rho_scale);
+      CHECK((g.xsph_shift - s.xsph_shift).norm() <= 1e-12 * shift_scale);
+      CHECK((g.velocity_gradient - s.velocity_gradient).norm() <= 1e-12 * L_scale);
+      CHECK((g.dSdt - s.dSdt).norm() <= 1e-12 * S_scale);
     }
     // The same sums in the same order: on three threads, and from a list built at positions up to
     // a quarter of the skin away (every pair within the support is listed either way).
@@ -207,13 +237,15 @@ template <int D> void symmetric_sweep_test(bool variable_h) {
     const auto threaded = rates(kernel, true, list);
     omp_set_num_threads(before);
     std::vector<Vec<D>> elsewhere = P.position;
-    for (Index i = 0; i < F; ++i)
+    for (Index i = 0; i < M; ++i)
       for (int d = 0; d < D; ++d) elsewhere[i][d] += 0.5 * skin / std::sqrt(Real(D)) * u(gen);
     const auto relisted = rates(kernel, true, list_at(elsewhere));
-    for (Index i = 0; i < F; ++i)
+    for (Index i = begin; i < end; ++i)
       for (const auto* other : {&threaded, &relisted}) {
         const RateAccumulator<D>& r = (*other)[std::size_t(i)];
-        REQUIRE((r.dvdt == symmetric[i].dvdt && r.drhodt == symmetric[i].drhodt && r.xsph_shift == symmetric[i].xsph_shift));
+        const RateAccumulator<D>& s = symmetric[std::size_t(i)];
+        REQUIRE((r.dvdt == s.dvdt && r.drhodt == s.drhodt && r.xsph_shift == s.xsph_shift &&
+                 r.velocity_gradient == s.velocity_gradient && r.dSdt == s.dSdt));
       }
   };
   if (variable_h)
@@ -221,7 +253,7 @@ template <int D> void symmetric_sweep_test(bool variable_h) {
   else
     check(UniformSmoothing<CubicSpline<D>>{CubicSpline<D>(1.3 * dx)});
   // A NaN position stops the sweep with a divergence, not a write out of its slabs.
-  P.position[3][0] = std::numeric_limits<Real>::quiet_NaN();
+  P.position[begin + 3][0] = std::numeric_limits<Real>::quiet_NaN();
   CHECK_THROWS_AS(rates(UniformSmoothing<CubicSpline<D>>{CubicSpline<D>(h_max)}, true, list), DivergenceError);
 }
 }  // namespace
@@ -317,6 +349,11 @@ TEST_CASE("the symmetric sweep gives the gather loop's rates, the same for any t
 }
 TEST_CASE("the symmetric sweep gives the gather loop's rates, the same for any threads and list (3D)", "[sph]") {
   symmetric_sweep_test<3>(false);
+}
+TEST_CASE("the solid's symmetric sweep gives the gather loop's rates, the same for any threads and list", "[sph]") {
+  symmetric_sweep_test<2>(false, true);
+  symmetric_sweep_test<2>(true, true);
+  symmetric_sweep_test<3>(false, true);
 }
 
 TEST_CASE("a uniform translation leaves the density unchanged", "[sph]") {
