@@ -13,7 +13,9 @@
 // positions, not from those at the neighbour list's build), and a resumed run repeats them.
 // Owning pairs by slab instead needed a filter of each list, which cost as much as the
 // evaluations it saved (docs/performance.md, fourteenth round).
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <tuple>
@@ -26,37 +28,92 @@ namespace sphfsi {
 
 /// Particles [begin, end) sorted by slab: slab k spans x0 + [k w, (k + 1) w) along the axis in
 /// which the range extends furthest (more slabs share the threads' work more evenly), x0 the
-/// range's lowest coordinate on it; index order within a slab (a counting sort).
+/// range's lowest coordinate on it; index order within a slab (a counting sort). Large ranges are
+/// sorted by a team: each thread counts and places a contiguous block of particles, the blocks'
+/// places in each slab in block order, so the order is the serial sort's for any thread count
+/// (serial, the sort was about 5 % of the 40k dam break's time on two threads).
 template <int D> class Slabs {
  public:
   void sort(const Vec<D>* r, Index begin, Index end, Real width) {
     begin_ = begin;
-    Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
-    for (Index i = begin; i < end; ++i) lo = lo.cwiseMin(r[i]), hi = hi.cwiseMax(r[i]);
-    int axis = 0;
-    for (int d = 1; d < D; ++d)
-      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
-    const Real x0 = lo[axis];
-    slab_.resize(std::size_t(end - begin));
-    Index count = 0;
-    for (Index i = begin; i < end; ++i) {
-      const Real s = std::floor((r[i][axis] - x0) / width);
-      // A NaN or runaway position: the run has diverged (and would overflow the slab index).
-      if (!(s < 1e8 && r[i].allFinite())) throw DivergenceError("non-finite or runaway particle position");
-      slab_[std::size_t(i - begin)] = Index(s);
-      count = std::max(count, Index(s) + 1);
+    const Index n = end - begin;
+    slab_.resize(std::size_t(n));
+    slot_.resize(std::size_t(n));
+    members_.resize(std::size_t(n));
+    const int team = worth_a_team(std::size_t(D) * std::size_t(n)) ? omp_get_max_threads() : 1;
+    lo_.assign(std::size_t(team), Vec<D>::Constant(std::numeric_limits<Real>::infinity()));
+    hi_.assign(std::size_t(team), Vec<D>::Constant(-std::numeric_limits<Real>::infinity()));
+    last_slab_.assign(std::size_t(team), -1);
+    bool diverged = false;
+#pragma omp parallel num_threads(team)
+    {
+      const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+      const Index first = begin + Index(std::int64_t(n) * t / threads), last = begin + Index(std::int64_t(n) * (t + 1) / threads);
+      Vec<D> block_lo = lo_[t], block_hi = hi_[t];  // written once: neighbours in one cache line
+      for (Index i = first; i < last; ++i) block_lo = block_lo.cwiseMin(r[i]), block_hi = block_hi.cwiseMax(r[i]);
+      lo_[t] = block_lo, hi_[t] = block_hi;
+#pragma omp barrier
+      Vec<D> lo = lo_[0], hi = hi_[0];
+      for (int u = 1; u < threads; ++u) lo = lo.cwiseMin(lo_[u]), hi = hi.cwiseMax(hi_[u]);
+      int axis = 0;
+      for (int d = 1; d < D; ++d)
+        if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+      const Real x0 = lo[axis];
+      bool finite = true;
+      Index block_last_slab = -1;
+      for (Index i = first; i < last; ++i) {
+        const Real s = std::floor((r[i][axis] - x0) / width);
+        // A NaN or runaway position: the run has diverged (and would overflow the slab index).
+        if (!(s < 1e8 && r[i].allFinite())) {
+          finite = false;
+          break;
+        }
+        slab_[std::size_t(i - begin)] = Index(s);
+        block_last_slab = std::max(block_last_slab, Index(s));
+      }
+      last_slab_[t] = block_last_slab;
+      if (!finite) {
+#pragma omp atomic write
+        diverged = true;
+      }
+#pragma omp barrier
+      bool stop;
+#pragma omp atomic read
+      stop = diverged;
+      if (!stop) {
+#pragma omp single
+        {
+          const Index count = *std::max_element(last_slab_.begin(), last_slab_.end()) + 1;
+          block_start_.assign(std::size_t(threads) * std::size_t(count), 0);
+          start_.assign(std::size_t(count) + 1, 0);
+        }
+        const Index count = this->count();
+        Index* mine = block_start_.data() + std::size_t(t) * std::size_t(count);
+        for (Index i = first; i < last; ++i) ++mine[slab(i)];
+#pragma omp barrier
+#pragma omp single
+        {
+          // Where each block's particles of each slab go: slab by slab, blocks in order.
+          Index at = 0;
+          for (Index k = 0; k < count; ++k) {
+            start_[std::size_t(k)] = at;
+            for (int u = 0; u < threads; ++u) {
+              Index& place = block_start_[std::size_t(u) * std::size_t(count) + std::size_t(k)];
+              const Index here = place;
+              place = at;
+              at += here;
+            }
+          }
+          start_[std::size_t(count)] = at;
+        }
+        for (Index i = first; i < last; ++i) {
+          const Index at = mine[slab(i)]++;
+          members_[std::size_t(at)] = i;
+          slot_[std::size_t(i - begin)] = at;
+        }
+      }
     }
-    start_.assign(std::size_t(count) + 1, 0);
-    for (Index s : slab_) ++start_[std::size_t(s) + 1];
-    for (Index k = 0; k < count; ++k) start_[std::size_t(k) + 1] += start_[std::size_t(k)];
-    members_.resize(slab_.size());
-    fill_.assign(start_.begin(), start_.end() - 1);
-    slot_.resize(slab_.size());
-    for (Index i = begin; i < end; ++i) {
-      const Index at = fill_[std::size_t(slab(i))]++;
-      members_[std::size_t(at)] = i;
-      slot_[std::size_t(i - begin)] = at;
-    }
+    if (diverged) throw DivergenceError("non-finite or runaway particle position");
   }
 
   Index count() const { return Index(start_.size()) - 1; }
@@ -68,7 +125,11 @@ template <int D> class Slabs {
 
  private:
   Index begin_ = 0;
-  std::vector<Index> slab_, slot_, start_, members_, fill_;
+  std::vector<Index> slab_, slot_, start_, members_;
+  // Per thread of the sort: its block's bounds and last slab; per thread and slab, its block's
+  // count, then where its block's particles of the slab go.
+  std::vector<Vec<D>> lo_, hi_;
+  std::vector<Index> last_slab_, block_start_;
 };
 
 /// The sums of the terms over every pair of particles [begin, end) inside the support, each

@@ -350,6 +350,42 @@ TEST_CASE("the symmetric sweep gives the gather loop's rates, the same for any t
 TEST_CASE("the symmetric sweep gives the gather loop's rates, the same for any threads and list (3D)", "[sph]") {
   symmetric_sweep_test<3>(false);
 }
+TEST_CASE("slabs are sorted as a brute-force sort sorts them, the same on 1 and 3 threads", "[sph]") {
+  // Enough particles for a team (worth_a_team), in a box longer along y.
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> x(0.0, 0.4), y(-0.2, 0.9);
+  std::vector<Vec<2>> r;
+  for (int k = 0; k < 30000; ++k) r.emplace_back(x(gen), y(gen));
+  const Index begin = 1000, end = Index(r.size()) - 500;
+  const Real width = 0.013;
+  auto sorted = [&](int threads) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Slabs<2> slabs;
+    slabs.sort(r.data(), begin, end, width);
+    omp_set_num_threads(before);
+    return slabs;
+  };
+  const Slabs<2> one = sorted(1), three = sorted(3);
+  Real y0 = std::numeric_limits<Real>::infinity();
+  for (Index i = begin; i < end; ++i) y0 = std::min(y0, r[i][1]);
+  std::vector<std::vector<Index>> expected;  // brute force: slab by slab, in index order
+  for (Index i = begin; i < end; ++i) {
+    const auto k = std::size_t(std::floor((r[i][1] - y0) / width));
+    if (expected.size() <= k) expected.resize(k + 1);
+    expected[k].push_back(i);
+  }
+  for (const Slabs<2>* slabs : {&one, &three}) {
+    REQUIRE(slabs->count() == Index(expected.size()));
+    for (Index k = 0; k < slabs->count(); ++k) {
+      REQUIRE(std::vector<Index>(slabs->begin(k), slabs->end(k)) == expected[std::size_t(k)]);
+      for (const Index* member = slabs->begin(k); member != slabs->end(k); ++member)
+        REQUIRE((slabs->slab(*member) == k && slabs->slot(*member) == member - slabs->begin(0)));
+    }
+  }
+  r[begin + 20000][0] = std::numeric_limits<Real>::quiet_NaN();
+  CHECK_THROWS_AS(sorted(3), DivergenceError);
+}
 TEST_CASE("the solid's symmetric sweep gives the gather loop's rates, the same for any threads and list", "[sph]") {
   symmetric_sweep_test<2>(false, true);
   symmetric_sweep_test<2>(true, true);
