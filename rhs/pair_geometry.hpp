@@ -132,14 +132,24 @@ using PairFluxOf = std::conditional_t<(needs_solid_flux<D, Terms> || ...), Solid
 template <int D, class Flux>
 using PairSumsOf = std::conditional_t<std::is_same_v<Flux, SolidPairFlux<D>>, SolidPairSums<D>, PairSums<D>>;
 
+/// The sum of the PairFlux terms among `terms` for the pair (i, j); the others add nothing.
+template <int D, class... Terms>
+PairFluxOf<D, Terms...> sum_pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
+                                      const Terms&... terms) {
+  PairFluxOf<D, Terms...> flux;
+  auto add = [&](const auto& term) {
+    if constexpr (has_pair_flux<D, std::decay_t<decltype(term)>>) term.pair_flux(i, j, g, f, flux);
+  };
+  (add(terms), ...);
+  return flux;
+}
+
 /// A term's rate onto i from neighbour j, whichever of the two forms it has.
 template <int D, class Term>
 void interact_on_i(const Term& term, Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f,
                    RateAccumulator<D>& acc) {
   if constexpr (has_pair_flux<D, Term>) {
-    PairFluxOf<D, Term> flux;
-    term.pair_flux(i, j, g, f, flux);
-    add_flux_on_i<D>(flux, j, f, acc);
+    add_flux_on_i<D>(sum_pair_flux<D>(i, j, g, f, term), j, f, acc);
   } else {
     term.interact(i, j, g, f, acc);
   }

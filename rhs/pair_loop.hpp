@@ -188,14 +188,7 @@ template <int D, class Smoothing, class Store, class... Terms>
     constexpr bool any_flux = (has_pair_flux<D, Terms> || ...);
     for (std::size_t k = 0; k < n; ++k) {
       const NeighborGeom<D>& ng = inside[k];
-      if constexpr (any_flux) {
-        PairFluxOf<D, Terms...> flux;
-        auto add = [&](const auto& term) {
-          if constexpr (has_pair_flux<D, std::decay_t<decltype(term)>>) term.pair_flux(i, ng.j, ng.g, f, flux);
-        };
-        (add(terms), ...);
-        add_flux_on_i<D>(flux, ng.j, f, acc);
-      }
+      if constexpr (any_flux) add_flux_on_i<D>(sum_pair_flux<D>(i, ng.j, ng.g, f, terms...), ng.j, f, acc);
       auto interact = [&](const auto& term) {
         if constexpr (has_interact<D, std::decay_t<decltype(term)>>) term.interact(i, ng.j, ng.g, f, acc);
       };

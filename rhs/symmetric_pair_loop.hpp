@@ -41,15 +41,16 @@ template <int D> class Slabs {
     slot_.resize(std::size_t(n));
     members_.resize(std::size_t(n));
     const int team = worth_a_team(std::size_t(D) * std::size_t(n)) ? omp_get_max_threads() : 1;
-    lo_.assign(std::size_t(team), Vec<D>::Constant(std::numeric_limits<Real>::infinity()));
-    hi_.assign(std::size_t(team), Vec<D>::Constant(-std::numeric_limits<Real>::infinity()));
-    last_slab_.assign(std::size_t(team), -1);
+    lo_.resize(std::size_t(team));
+    hi_.resize(std::size_t(team));
+    last_slab_.resize(std::size_t(team));
     bool diverged = false;
 #pragma omp parallel num_threads(team)
     {
       const int threads = omp_get_num_threads(), t = omp_get_thread_num();
       const Index first = begin + Index(std::int64_t(n) * t / threads), last = begin + Index(std::int64_t(n) * (t + 1) / threads);
-      Vec<D> block_lo = lo_[t], block_hi = hi_[t];  // written once: neighbours in one cache line
+      // Each thread's bounds written once: neighbouring threads' share a cache line.
+      Vec<D> block_lo = Vec<D>::Constant(std::numeric_limits<Real>::infinity()), block_hi = -block_lo;
       for (Index i = first; i < last; ++i) block_lo = block_lo.cwiseMin(r[i]), block_hi = block_hi.cwiseMax(r[i]);
       lo_[t] = block_lo, hi_[t] = block_hi;
 #pragma omp barrier
@@ -174,11 +175,7 @@ template <int D, class Smoothing, class... Terms>
           Sums acc;
           for (std::size_t q = 0; q < n; ++q) {
             const NeighborGeom<D>& ng = geom[q];
-            Flux flux;
-            auto add = [&](const auto& term) {
-              if constexpr (has_pair_flux<D, std::decay_t<decltype(term)>>) term.pair_flux(i, ng.j, ng.g, f, flux);
-            };
-            (add(terms), ...);
+            const Flux flux = sum_pair_flux<D>(i, ng.j, ng.g, f, terms...);
             add_flux_on_i<D>(flux, ng.j, f, acc);
             add_flux_on_j<D>(flux, i, f, sums[slabs.slot(ng.j)]);
           }
