@@ -123,6 +123,7 @@ template <int D> class Slabs {
   Index slot(Index i) const { return slot_[std::size_t(i - begin_)]; }
   const Index* begin(Index k) const { return members_.data() + start_[std::size_t(k)]; }
   const Index* end(Index k) const { return members_.data() + start_[std::size_t(k) + 1]; }
+  Index size(Index k) const { return start_[std::size_t(k) + 1] - start_[std::size_t(k)]; }
 
  private:
   Index begin_ = 0;
@@ -156,14 +157,37 @@ template <int D, class Smoothing, class... Terms>
   const Smoothing kernel = kernel_in;  // local copies, as in gather_pairs
   const ParticleFields<D> f = f_in;
   const Index slab_count = slabs.count();
+  // Round r's slabs are k = r + 3 m. Each thread starts on its own run of them, about an equal
+  // share of the round's particles and so the same stretch of the range in every round: it sums
+  // onto the particles it summed onto in the round before, in its own core's cache (1.08x on two
+  // threads against one slab at a time from a shared counter; docs/performance.md, sixteenth
+  // round). Then it helps with the others' runs. Which thread takes a slab does not change the
+  // order of any particle's sums, which the rounds fix.
+  const int threads = omp_get_max_threads();
+  auto round_split = [&](Index round) {
+    const Index in_round = (slab_count - round + 2) / 3;
+    Index total = 0;
+    for (Index m = 0; m < in_round; ++m) total += slabs.size(round + 3 * m);
+    return [=, &slabs](int t) -> std::int64_t {
+      const std::int64_t target = std::int64_t(total) * t / threads;
+      Index m = 0;
+      for (std::int64_t before = 0; m < in_round && before < target; ++m) before += slabs.size(round + 3 * m);
+      return t >= threads ? in_round : m;
+    };
+  };
+  BlockSchedule rounds[3] = {BlockSchedule(threads, round_split(0), 1), BlockSchedule(threads, round_split(1), 1),
+                             BlockSchedule(threads, round_split(2), 1)};
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
     for (Index k = 0; k < end - begin; ++k) sums[k] = Sums{};
     for (Index round = 0; round < 3; ++round) {
-      // The implicit barrier at the end of each loop keeps the rounds apart.
-#pragma omp for schedule(dynamic, 1)
-      for (Index k = round; k < slab_count; k += 3)
+      // The barriers keep the rounds apart (the loop above ends in one).
+      if (round > 0) {
+#pragma omp barrier
+      }
+      rounds[round].run([&](std::int64_t m) {
+        const Index k = round + 3 * Index(m);
         for (const Index* member = slabs.begin(k); member != slabs.end(k); ++member) {
           const Index i = *member;
           // The pairs i evaluates: its neighbours of higher index (so at least begin) below end.
@@ -181,6 +205,7 @@ template <int D, class Smoothing, class... Terms>
           }
           sums[member - slabs.begin(0)] += acc;
         }
+      });
     }
   }
 }
