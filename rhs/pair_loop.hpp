@@ -167,7 +167,7 @@ template <int D, class Smoothing, class Store, class... Terms>
   // (docs/performance.md, eleventh round). Each i is computed alone, so the sharing does not
   // change the results.
   const int threads = omp_get_max_threads();
-  BlockSchedule schedule(threads, [&](int t) { return pair_balanced_split(neighbors, begin, end, t, threads); }, 64);
+  BlockSchedule schedule(threads, [&](int t, int blocks) { return pair_balanced_split(neighbors, begin, end, t, blocks); }, 64);
 #pragma omp parallel
   schedule.run([&](std::int64_t particle) {
     const Index i = Index(particle);

@@ -168,11 +168,11 @@ template <int D, class Smoothing, class... Terms>
     const Index in_round = (slab_count - round + 2) / 3;
     Index total = 0;
     for (Index m = 0; m < in_round; ++m) total += slabs.size(round + 3 * m);
-    return [=, &slabs](int t) -> std::int64_t {
-      const std::int64_t target = std::int64_t(total) * t / threads;
+    return [=, &slabs](int t, int blocks) -> std::int64_t {
+      const std::int64_t target = std::int64_t(total) * t / blocks;
       Index m = 0;
       for (std::int64_t before = 0; m < in_round && before < target; ++m) before += slabs.size(round + 3 * m);
-      return t >= threads ? in_round : m;
+      return t >= blocks ? in_round : m;
     };
   };
   BlockSchedule rounds[3] = {BlockSchedule(threads, round_split(0), 1), BlockSchedule(threads, round_split(1), 1),

@@ -17,8 +17,9 @@ inline constexpr std::size_t parallel_from = 8192;
 
 inline bool worth_a_team(std::size_t values) { return values >= parallel_from; }
 
-/// Shares the indices [split(0), split(threads)) among the threads of the enclosing parallel
-/// region: thread t first works through its own block [split(t), split(t + 1)) from the front,
+/// Shares the indices [split(0, n), split(n, n)) among the threads of the enclosing parallel
+/// region, in n blocks (one per thread, at most max_blocks): split(t, n) is where block t of n
+/// starts, and split(n, n) the end. Thread t first works through its own block from the front,
 /// a chunk at a time, then takes chunks from the back of the other blocks while any are left.
 /// Its own block keeps a thread on the particles whose fields it wrote itself (static loops over
 /// the same ranges); taking over the rest keeps it busy when the other core is slowed down (a
@@ -33,8 +34,8 @@ class BlockSchedule {
       : threads_(std::clamp(threads, 1, max_blocks)), chunk_(chunk) {
     for (int t = 0; t < threads_; ++t) {
       Block& b = blocks_[t];
-      b.begin = split(t);
-      b.end = split(t + 1);
+      b.begin = split(t, threads_);
+      b.end = split(t + 1, threads_);
       b.chunks.store(pack(0, std::uint32_t(std::max<std::int64_t>(0, b.end - b.begin + chunk - 1) / chunk)));
     }
   }

@@ -232,16 +232,19 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
     }
     // The same sums in the same order: on three threads, and from a list built at positions up to
     // a quarter of the skin away (every pair within the support is listed either way).
+    // (70 threads: more than a BlockSchedule has blocks, so some share one.)
     const int before = omp_get_max_threads();
     omp_set_num_threads(3);
     const auto threaded = rates(kernel, true, list);
+    omp_set_num_threads(BlockSchedule::max_blocks + 6);
+    const auto crowded = rates(kernel, true, list);
     omp_set_num_threads(before);
     std::vector<Vec<D>> elsewhere = P.position;
     for (Index i = 0; i < M; ++i)
       for (int d = 0; d < D; ++d) elsewhere[i][d] += 0.5 * skin / std::sqrt(Real(D)) * u(gen);
     const auto relisted = rates(kernel, true, list_at(elsewhere));
     for (Index i = begin; i < end; ++i)
-      for (const auto* other : {&threaded, &relisted}) {
+      for (const auto* other : {&threaded, &crowded, &relisted}) {
         const RateAccumulator<D>& r = (*other)[std::size_t(i)];
         const RateAccumulator<D>& s = symmetric[std::size_t(i)];
         REQUIRE((r.dvdt == s.dvdt && r.drhodt == s.drhodt && r.xsph_shift == s.xsph_shift &&
@@ -321,13 +324,17 @@ TEST_CASE("the pair loop's thread blocks tile a range and share its listed pairs
 
 TEST_CASE("the block schedule runs every index once, whatever the threads and blocks", "[sph]") {
   const int before = omp_get_max_threads();
+  // More blocks asked for than a schedule has (max_blocks): it splits into as many as it has.
   for (int threads : {1, 2, 3})
-    for (int blocks : {1, 2, 5})
+    for (int blocks : {1, 2, 5, BlockSchedule::max_blocks + 36})
       for (std::int64_t chunk : {1, 7, 64}) {
         omp_set_num_threads(threads);
         const std::int64_t first = 3, last = 1000;
         // Uneven blocks, the first one empty when there are several.
-        auto split = [&](int t) { return t == blocks ? last : t <= 1 ? first : std::min(last, first + 50 * t * t); };
+        auto split = [&](int t, int n) {
+          REQUIRE(n == std::min(blocks, BlockSchedule::max_blocks));
+          return t == n ? last : t <= 1 ? first : std::min(last, first + 50 * t * t);
+        };
         BlockSchedule schedule(blocks, split, chunk);
         std::vector<std::atomic<int>> runs(static_cast<std::size_t>(last));
 #pragma omp parallel
