@@ -137,7 +137,7 @@ template <int D> struct KeepRates {
 /// The fluid's terms over a jittered block of fluid with unequal masses above a layer of walls
 /// (or the solid's own terms over a block of solid beside that fluid), once with the gather loop
 /// and once with the symmetric sweep: the same rates up to rounding, and the symmetric sweep's bit
-/// for bit the same on 1 or 3 threads and with a list built elsewhere within the skin.
+/// for bit the same on 1, 3 or 70 threads and with a list built elsewhere within the skin.
 template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) {
   const double dx = 0.01, skin = 0.2 * dx;
   std::mt19937 gen(variable_h ? 11 : solid ? 13 : 12);
@@ -230,9 +230,9 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
       CHECK((g.velocity_gradient - s.velocity_gradient).norm() <= 1e-12 * L_scale);
       CHECK((g.dSdt - s.dSdt).norm() <= 1e-12 * S_scale);
     }
-    // The same sums in the same order: on three threads, and from a list built at positions up to
-    // a quarter of the skin away (every pair within the support is listed either way).
-    // (70 threads: more than a BlockSchedule has blocks, so some share one.)
+    // The same sums in the same order: on 3 threads, on 70 (more than a BlockSchedule has blocks,
+    // so some threads share one), and from a list built at positions up to a quarter of the skin
+    // away (every pair within the support is listed either way).
     const int before = omp_get_max_threads();
     omp_set_num_threads(3);
     const auto threaded = rates(kernel, true, list);
