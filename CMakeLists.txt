@@ -15,6 +15,27 @@ option(SPHFSI_SANITIZE "Build everything with AddressSanitizer and UndefinedBeha
 option(SPHFSI_FUZZ "Also build the libFuzzer target fuzz_case_input (needs clang)" OFF)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# The OpenMP runtime: LLVM's (libomp) where GCC compiles and it is installed (scripts/setup
+# installs it), else the compiler's own. libomp implements GCC's OpenMP ABI (its package ships a
+# libgomp.so alias for that). GCC's libgomp ends every barrier with a futex wake-up, a system
+# call of 1-2 us on our VMs, which the small scenes pay 10-20 times an evaluation; libomp's
+# barriers stay in user space (docs/performance.md, seventeenth round).
+option(SPHFSI_LLVM_OPENMP "Link LLVM's OpenMP runtime (libomp) in place of GCC's libgomp" ON)
+add_library(sphfsi_openmp INTERFACE)
+if(SPHFSI_LLVM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  file(GLOB llvm_library_dirs /usr/lib/llvm-*/lib)
+  find_library(LLVM_OPENMP_LIBRARY NAMES omp HINTS ${llvm_library_dirs})
+endif()
+if(LLVM_OPENMP_LIBRARY)
+  find_package(Threads REQUIRED)
+  target_compile_options(sphfsi_openmp INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${OpenMP_CXX_FLAGS}>)
+  target_link_libraries(sphfsi_openmp INTERFACE ${LLVM_OPENMP_LIBRARY} Threads::Threads)
+  set(SPHFSI_OPENMP_RUNTIME "omp")
+else()
+  target_link_libraries(sphfsi_openmp INTERFACE OpenMP::OpenMP_CXX)
+  list(GET OpenMP_CXX_LIB_NAMES 0 SPHFSI_OPENMP_RUNTIME)  # gomp with GCC, omp with Clang
+endif()
+message(STATUS "OpenMP runtime: lib${SPHFSI_OPENMP_RUNTIME}")
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -73,9 +94,10 @@ add_library(sphfsi_lib STATIC
 target_include_directories(sphfsi_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sphfsi_lib PUBLIC
   SPHFSI_VERSION="${PROJECT_VERSION}"
+  SPHFSI_OPENMP_RUNTIME="lib${SPHFSI_OPENMP_RUNTIME}"
   SPHFSI_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sphfsi_lib
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json sphfsi_warnings
+  PUBLIC Eigen3::Eigen sphfsi_openmp nlohmann_json::nlohmann_json sphfsi_warnings
          SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
          tomlplusplus::tomlplusplus
   PRIVATE ${HDF5_C_LIBRARIES})
@@ -89,9 +111,10 @@ target_link_libraries(sphfsi PRIVATE sphfsi_lib CLI11::CLI11)
 add_executable(pair_cost benchmarks/pair_cost.cpp)
 target_link_libraries(pair_cost PRIVATE sphfsi_lib CLI11::CLI11)
 # Each OpenMP region's wall time against its threads' work, loaded into a run by
-# benchmarks/omp_regions.py (LD_PRELOAD; GCC's libgomp).
+# benchmarks/omp_regions.py (LD_PRELOAD; it wraps GCC's OpenMP entry point, which either runtime
+# implements).
 add_library(omp_regions MODULE benchmarks/omp_regions.cpp)
-target_link_libraries(omp_regions PRIVATE OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+target_link_libraries(omp_regions PRIVATE sphfsi_openmp ${CMAKE_DL_LIBS})
 
 if(SPHFSI_BUILD_TESTS)
   enable_testing()

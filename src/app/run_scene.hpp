@@ -93,6 +93,7 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["parameters"] = p.to_json();
   record["dimension"] = D;
   record["threads"] = omp_get_max_threads();
+  record["openmp_runtime"] = SPHFSI_OPENMP_RUNTIME;  // libomp or libgomp: their regions cost differently
   record["integrator"] = {{"name", integrator->name()}, {"order", integrator->order()},
                           {"fixed_step_s", settings.fixed_step}, {"substeps", settings.substeps}, {"rtol", settings.rtol}, {"atol", settings.atol},
                           {"notes", integrator->notes()}};

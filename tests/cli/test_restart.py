@@ -115,9 +115,14 @@ class KillAndResume(RunFolders):
         self.assertEqual(proc.returncode, 130, err)
         self.assertIn("--resume", err)
         self.assertEqual(record(out)["status"], "interrupted")
-        # Resume, then two SIGINTs in a row: the second ends the process at once.
+        # Resume, then two SIGINTs in a row: the second ends the process at once. They go once
+        # the resumed run has written a checkpoint of its own (a fixed second's wait raced a fast
+        # host, where the rest of the run took less).
+        newest = sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))[-1]
         proc = start("run", "--resume", out, *QUIET, "--threads", "1")
-        time.sleep(1.0)
+        while proc.poll() is None and sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))[-1] <= newest:
+            time.sleep(0.01)
+        self.assertIsNone(proc.poll(), "the resumed run ended before it could be interrupted")
         proc.send_signal(signal.SIGINT)
         proc.send_signal(signal.SIGINT)
         proc.communicate(timeout=60)
