@@ -127,24 +127,31 @@ struct ArkodeMri::Impl : ArkodeErrors {
     const int steps = substeps > 0 ? substeps : std::max(1, int(std::ceil((t_out - t0) / fast_limit - 1e-9)));
     const double h = (t_out - t0) / steps;
     const int s = inner.stages();
+    // A stage's rate is completed with the forcing at its time in the pass that next reads it
+    // (the next stage's state, or the step's update): one pass over the fast part per stage, not
+    // two (bit-identical; docs/performance.md, seventeenth round).
+    double tau_last = 0.0;  // the forcing's time of the stage last evaluated
     for (int n = 0; n < steps; ++n) {
       const double t = t0 + n * h;
       for (int i = 0; i < s; ++i) {
         const Real* z = y;
         if (i > 0) {
+          Real* last = stage_rates[i - 1].data();
           for_each_component(fast, [&](std::size_t k) {
+            last[k] += forcing_at(k, tau_last);
             Real sum = 0.0;
             for (int j = 0; j < i; ++j) sum += inner.a[i][j] * stage_rates[j][k];
             stage[k] = y[k] + h * sum;
           });
           z = stage.data();
         }
-        const double t_stage = t + inner.c[i] * h, tau = (t_stage - t_shift) / t_scale;
-        Real* rate = stage_rates[i].data();
-        evaluate_fast(t_stage, z, rate);
-        for_each_component(fast, [&](std::size_t k) { rate[k] += forcing_at(k, tau); });
+        const double t_stage = t + inner.c[i] * h;
+        tau_last = (t_stage - t_shift) / t_scale;
+        evaluate_fast(t_stage, z, stage_rates[i].data());
       }
+      Real* last = stage_rates[s - 1].data();
       for_each_component(fast, [&](std::size_t k) {
+        last[k] += forcing_at(k, tau_last);
         Real sum = 0.0;
         for (int i = 0; i < s; ++i) sum += inner.b[i] * stage_rates[i][k];
         y[k] += h * sum;
