@@ -129,7 +129,8 @@ struct ArkodeMri::Impl : ArkodeErrors {
     const int s = inner.stages();
     // A stage's rate is completed with the forcing at its time in the pass that next reads it
     // (the next stage's state, or the step's update): one pass over the fast part per stage, not
-    // two (bit-identical; docs/performance.md, seventeenth round).
+    // two (bit-identical; docs/performance.md, seventeenth round). Each pass sums several
+    // values per component, so the gate's few thousand are worth a team (`terms`).
     double tau_last = 0.0;  // the forcing's time of the stage last evaluated
     for (int n = 0; n < steps; ++n) {
       const double t = t0 + n * h;
@@ -142,7 +143,7 @@ struct ArkodeMri::Impl : ArkodeErrors {
             Real sum = 0.0;
             for (int j = 0; j < i; ++j) sum += inner.a[i][j] * stage_rates[j][k];
             stage[k] = y[k] + h * sum;
-          });
+          }, std::size_t(n_forcing + i));
           z = stage.data();
         }
         const double t_stage = t + inner.c[i] * h;
@@ -155,7 +156,7 @@ struct ArkodeMri::Impl : ArkodeErrors {
         Real sum = 0.0;
         for (int i = 0; i < s; ++i) sum += inner.b[i] * stage_rates[i][k];
         y[k] += h * sum;
-      });
+      }, std::size_t(n_forcing + s));
     }
     // The integral of r from t0 to t_out: t_scale sum_p r_p (tau_1^(p+1) - tau_0^(p+1)) / (p + 1).
     const double tau0 = (t0 - t_shift) / t_scale, tau1 = (t_out - t_shift) / t_scale;
@@ -165,7 +166,7 @@ struct ArkodeMri::Impl : ArkodeErrors {
       Real sum = 0.0;
       for (int p = 0; p < n_forcing; ++p) sum += weight[p] * r[p][k];
       y[k] += sum;
-    });
+    }, std::size_t(n_forcing));
   }
 
   ~Impl() {

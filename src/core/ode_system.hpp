@@ -33,9 +33,10 @@ inline ComponentRanges complement(const ComponentRanges& part, std::size_t n) {
   if (next < n) gaps.push_back({next, n});
   return gaps;
 }
-/// f(k) for every component k of the part, on a team of threads when the part is worth one.
-template <class F> void for_each_component(const ComponentRanges& part, F f) {
-#pragma omp parallel if (worth_a_team(component_count(part)))
+/// f(k) for every component k of the part, on a team of threads when the part is worth one:
+/// `terms` is how many values f sums per component (1: a few operations, as y0 + dt rate).
+template <class F> void for_each_component(const ComponentRanges& part, F f, std::size_t terms = 1) {
+#pragma omp parallel if (worth_a_team(terms * component_count(part)))
   for (const ComponentRange& range : part) {
 #pragma omp for schedule(static) nowait
     for (std::size_t k = range.begin; k < range.end; ++k) f(k);
