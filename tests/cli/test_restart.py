@@ -59,6 +59,9 @@ class RunFolders(unittest.TestCase):
     def path(self, name):
         return os.path.join(self.tmp, name)
 
+    def checkpoints(self, out):
+        return sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))
+
     def assert_same_run(self, reference, resumed):
         """probes.csv, every frame file and the results byte for byte / exactly equal."""
         self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(resumed, "probes.csv")))
@@ -118,9 +121,9 @@ class KillAndResume(RunFolders):
         # Resume, then two SIGINTs in a row: the second ends the process at once. They go once
         # the resumed run has written a checkpoint of its own (a fixed second's wait raced a fast
         # host, where the rest of the run took less).
-        newest = sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))[-1]
+        newest = self.checkpoints(out)[-1]
         proc = start("run", "--resume", out, *QUIET, "--threads", "1")
-        while proc.poll() is None and sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))[-1] <= newest:
+        while proc.poll() is None and self.checkpoints(out)[-1] <= newest:
             time.sleep(0.01)
         self.assertIsNone(proc.poll(), "the resumed run ended before it could be interrupted")
         proc.send_signal(signal.SIGINT)
@@ -209,9 +212,6 @@ class CheckpointFiles(RunFolders):
         r = sphfsi("run", "dam-break", *self.ARGS, "--out", out)
         self.assertEqual(r.returncode, 0, r.stderr)
         return out
-
-    def checkpoints(self, out):
-        return sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))
 
     def test_keeps_the_newest_and_resuming_a_completed_run_does_nothing(self):
         out = self.completed_run("done")
