@@ -24,11 +24,11 @@
 namespace sphfsi {
 
 /// One smoothing length for every pair (uniform spacing): the kernel's constants are folded.
-/// pair_h and evaluate take one neighbour j (T = Real) or two (T = Array2, the pair loop's lanes).
+/// pair_h and evaluate take one neighbour j (T = Real) or N (T = Lanes<N>, the pair loop's).
 template <class Kernel> struct UniformSmoothing {
   Kernel kernel;
   Real pair_h(Index, Index) const { return kernel.h; }
-  Array2 pair_h(Index, const Index (&)[2]) const { return Array2::Constant(kernel.h); }
+  template <int N> Lanes<N> pair_h(Index, const Index (&)[N]) const { return kernel.h; }
   template <class T> void evaluate(const T& r, const T&, T& W, T& dW_dr) const { kernel.evaluate(r, W, dW_dr); }
 };
 
@@ -39,7 +39,9 @@ template <int D, class Kernel> struct PairMeanSmoothing {
   Real unit_normalisation = Kernel::normalisation(1.0);  // sigma at h = 1
 
   Real pair_h(Index i, Index j) const { return 0.5 * (h[i] + h[j]); }
-  Array2 pair_h(Index i, const Index (&j)[2]) const { return 0.5 * (h[i] + Array2(h[j[0]], h[j[1]])); }
+  template <int N> Lanes<N> pair_h(Index i, const Index (&j)[N]) const {
+    return 0.5 * (h[i] + Lanes<N>::of([&](int l) { return h[j[l]]; }));
+  }
   /// The kernel at the pair's h: sigma(h_ij) = sigma(1) / h_ij^D.
   template <class T> void evaluate(const T& r, const T& h_ij, T& W, T& dW_dr) const {
     const T inv = 1.0 / h_ij;
@@ -97,35 +99,39 @@ inline const Index* tail_from(const Index* first, const Index* last, Index index
 }
 
 /// The neighbours js[0..count) of particle i that lie inside the support, with the geometry of
-/// each pair, written to `inside`; returns how many. Two neighbours a step, side by side in the
+/// each pair, written to `inside`; returns how many. N neighbours a step, side by side in the
 /// lanes of packed instructions: the steps are independent chains of dependent operations (load,
-/// subtract, square root, kernel, division), two pairs per chain halve their number, and no
+/// subtract, square root, kernel, division), N pairs per chain divide their number by N, and no
 /// branch on whether a neighbour is inside lets the CPU overlap them. Each lane is rounded as the
-/// scalar operations would round it (no fused operations, the same order). One neighbour a step
-/// was 1.2x slower (docs/performance.md, ninth round).
-template <int D, class Smoothing>
-std::size_t inside_support(Index i, const Index* js, std::ptrdiff_t count, const Smoothing& kernel,
-                           const ParticleFields<D>& f, std::vector<NeighborGeom<D>>& inside) {
-  // One slot spare: the second lane of an odd count's last step is written there, not counted.
-  if (inside.size() < static_cast<std::size_t>(count + 1)) inside.resize(count + 1);
+/// scalar operations would round it (no fused operations, the same order), so every width gives
+/// the same bits. One neighbour a step was 1.2x slower than two (docs/performance.md, ninth
+/// round); four in AVX2's registers made the dam breaks 1.07-1.10x faster than two (eighteenth
+/// round).
+template <int D, int N, class Smoothing>
+std::size_t inside_support_lanes(Index i, const Index* js, std::ptrdiff_t count, const Smoothing& kernel,
+                                 const ParticleFields<D>& f, std::vector<NeighborGeom<D>>& inside) {
+  using L = Lanes<N>;
+  // N - 1 slots spare: the lanes of the last step past the count are written there, not counted.
+  if (inside.size() < static_cast<std::size_t>(count + N - 1)) inside.resize(count + N - 1);
   const Vec<D> r_i = f.r[i];
   const Real rho_i = f.rho[i];
   std::size_t n = 0;
-  for (std::ptrdiff_t k = 0; k < count; k += 2) {
-    const Index pair[2] = {js[k], js[std::min<std::ptrdiff_t>(k + 1, count - 1)]};
-    Array2 x[D];  // component c of r_ij, one lane per neighbour
-    for (int c = 0; c < D; ++c) x[c] = r_i[c] - Array2(f.r[pair[0]][c], f.r[pair[1]][c]);
-    Array2 d2 = x[0] * x[0];
+  for (std::ptrdiff_t k = 0; k < count; k += N) {
+    Index pair[N];
+    for (int l = 0; l < N; ++l) pair[l] = js[std::min<std::ptrdiff_t>(k + l, count - 1)];
+    L x[D];  // component c of r_ij, one lane per neighbour
+    for (int c = 0; c < D; ++c) x[c] = r_i[c] - L::of([&](int l) { return f.r[pair[l]][c]; });
+    L d2 = x[0] * x[0];
     for (int c = 1; c < D; ++c) d2 += x[c] * x[c];
-    const Array2 h_ij = kernel.pair_h(i, pair);
-    const Array2 d = d2.sqrt();
-    Array2 W, dW_dr;
+    const L h_ij = kernel.pair_h(i, pair);
+    const L d = sqrt(d2);
+    L W, dW_dr;
     kernel.evaluate(d, h_ij, W, dW_dr);
     // One division for three reciprocals: divisions dominate the cost of a pair.
-    const Array2 a = d2 + 0.01 * (h_ij * h_ij), b = rho_i + Array2(f.rho[pair[0]], f.rho[pair[1]]);  // eta = 0.1 h
-    const Array2 q = (d * a * b).inverse();
-    const Array2 inv_r2_eta2 = d * b * q, inv_rho_sum = d * a * q, gradW_factor = dW_dr * a * b * q;
-    for (int l = 0; l < 2; ++l) {
+    const L a = d2 + 0.01 * (h_ij * h_ij), b = rho_i + L::of([&](int l) { return f.rho[pair[l]]; });  // eta = 0.1 h
+    const L q = 1.0 / (d * a * b);
+    const L inv_r2_eta2 = d * b * q, inv_rho_sum = d * a * q, gradW_factor = dW_dr * a * b * q;
+    for (int l = 0; l < N; ++l) {
       NeighborGeom<D>& ng = inside[n];
       PairGeom<D>& g = ng.g;
       ng.j = pair[l];
@@ -138,10 +144,42 @@ std::size_t inside_support(Index i, const Index* js, std::ptrdiff_t count, const
       g.gradW_ij = gradW_factor[l] * g.r_ij;
       // Kept only inside the support 2h; a NaN position stays in, so its rates turn NaN and
       // the divergence check catches it.
-      n += !(d2[l] >= 4.0 * sq(h_ij[l])) && (l == 0 || k + 1 < count);
+      n += !(d2[l] >= 4.0 * sq(h_ij[l])) && k + l < count;
     }
   }
   return n;
+}
+
+#if defined(__x86_64__)
+/// Whether this processor has AVX2 (checked once).
+inline bool has_avx2() {
+  static const bool yes = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  return yes;
+}
+/// inside_support_lanes four neighbours a step, compiled for AVX2 without its fused
+/// multiply-adds (which are FMA's, not AVX2's): the same bits as two lanes. flatten compiles the
+/// kernel and the lanes' operations into it for AVX2 too; noinline keeps the portable pair loops
+/// (flatten too) from taking it in, where it would be compiled for SSE2.
+template <int D, class Smoothing>
+[[gnu::target("avx2"), gnu::flatten, gnu::noinline]] std::size_t inside_support_avx2(
+    Index i, const Index* js, std::ptrdiff_t count, const Smoothing& kernel, const ParticleFields<D>& f,
+    std::vector<NeighborGeom<D>>& inside) {
+  return inside_support_lanes<D, 4>(i, js, count, kernel, f, inside);
+}
+#endif
+
+/// inside_support_lanes four lanes at a time where the processor has AVX2 and the neighbours
+/// fill two steps or more, else in SSE2's two (every x86-64 processor has SSE2). The short
+/// ranges (a fluid particle's walls, the gate's fluid neighbours) ran slower in four: the 40k
+/// dam break's gather of the walls took 0.19 s against 0.11 s (docs/performance.md, eighteenth
+/// round).
+template <int D, class Smoothing>
+std::size_t inside_support(Index i, const Index* js, std::ptrdiff_t count, const Smoothing& kernel,
+                           const ParticleFields<D>& f, std::vector<NeighborGeom<D>>& inside) {
+#if defined(__x86_64__)
+  if (count >= 8 && has_avx2()) return inside_support_avx2<D>(i, js, count, kernel, f, inside);
+#endif
+  return inside_support_lanes<D, 2>(i, js, count, kernel, f, inside);
 }
 
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.

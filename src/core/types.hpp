@@ -12,9 +12,45 @@ using Index = std::int32_t;
 
 template <int D> using Vec = Eigen::Matrix<Real, D, 1>;
 template <int D> using Mat = Eigen::Matrix<Real, D, D>;
-/// Two values computed side by side, one per lane of a packed instruction (SSE2's width for
-/// doubles): the pair loop's two neighbours at a time.
-using Array2 = Eigen::Array<Real, 2, 1>;
+/// N values computed side by side, one per lane of a packed instruction: the pair loop's
+/// neighbours N at a time (2 in SSE2's registers, 4 in AVX2's). Each operation rounds each lane
+/// as the scalar operation rounds it (none is fused), so the lanes give the scalar results bit
+/// for bit, whichever the width. A scalar operand stands for all lanes.
+template <int N> struct PackedReals;  // GCC's vector types, N doubles (a dependent size is not applied)
+template <> struct PackedReals<2> { typedef Real type __attribute__((vector_size(2 * sizeof(Real)))); };
+template <> struct PackedReals<4> { typedef Real type __attribute__((vector_size(4 * sizeof(Real)))); };
+template <int N> struct Lanes {
+  typename PackedReals<N>::type v;
+
+  Lanes() = default;
+  Lanes(Real x) {  // implicit, so that 0.5 * lanes reads as it does for a Real
+    for (int l = 0; l < N; ++l) v[l] = x;
+  }
+  /// Lane l = value(l).
+  template <class F> static Lanes of(F value) {
+    Lanes r;
+    for (int l = 0; l < N; ++l) r.v[l] = value(l);
+    return r;
+  }
+  Real operator[](int l) const { return v[l]; }
+  Lanes& operator+=(const Lanes& b) { return v += b.v, *this; }
+  Lanes& operator-=(const Lanes& b) { return v -= b.v, *this; }
+  Lanes& operator*=(const Lanes& b) { return v *= b.v, *this; }
+  Lanes& operator/=(const Lanes& b) { return v /= b.v, *this; }
+  // The operands by reference: a 32-byte one by value draws GCC's note on the AVX calling
+  // convention, which these inline functions never meet.
+  friend Lanes operator+(const Lanes& a, const Lanes& b) { return Lanes(a) += b; }
+  friend Lanes operator-(const Lanes& a, const Lanes& b) { return Lanes(a) -= b; }
+  friend Lanes operator*(const Lanes& a, const Lanes& b) { return Lanes(a) *= b; }
+  friend Lanes operator/(const Lanes& a, const Lanes& b) { return Lanes(a) /= b; }
+  // Lane by lane: GCC packs these loops into one instruction (sqrt needs -fno-math-errno).
+  friend Lanes abs(const Lanes& a) {
+    return of([&](int l) { return __builtin_fabs(a.v[l]); });
+  }
+  friend Lanes sqrt(const Lanes& a) {
+    return of([&](int l) { return __builtin_sqrt(a.v[l]); });
+  }
+};
 
 inline constexpr Real sq(Real x) { return x * x; }
 

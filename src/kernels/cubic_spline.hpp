@@ -18,7 +18,7 @@ template <int D> struct CubicSpline : RadialKernel<CubicSpline<D>> {
     if constexpr (D == 2) return 10.0 / (7.0 * std::numbers::pi * h * h);
     if constexpr (D == 3) return 1.0 / (std::numbers::pi * h * h * h);
   }
-  /// The kernel's shape w(R) and dw/dR, without the normalisation; T is Real or Array2.
+  /// The kernel's shape w(R) and dw/dR, without the normalisation; T is Real or Lanes<N>.
   template <class T> static void shape(const T& R, T& w, T& dw_dR) {
     // Both pieces as one expression, 0.25 (2-R)+^3 - (1-R)+^3, without branches: in a flow that
     // has mixed, which piece a pair falls in is random and a branch mispredicts (1.2-1.4x per

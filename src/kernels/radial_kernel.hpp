@@ -12,7 +12,7 @@ template <class Kernel> struct RadialKernel {
       : h(smoothing_length), inv_h(1.0 / smoothing_length), sigma(Kernel::normalisation(smoothing_length)) {}
 
   Real support() const { return 2.0 * h; }
-  /// W and dW/dr together, for one distance (T = Real) or two side by side (T = Array2, the
+  /// W and dW/dr together, for one distance (T = Real) or N side by side (T = Lanes<N>, the
   /// pair loop's lanes, each rounded as the scalar is).
   template <class T> void evaluate(const T& r, T& W, T& dW_dr) const {
     T w, dw;

@@ -17,7 +17,7 @@ template <int D> struct WendlandC2 : RadialKernel<WendlandC2<D>> {
     if constexpr (D == 2) return 7.0 / (4.0 * std::numbers::pi * h * h);
     if constexpr (D == 3) return 21.0 / (16.0 * std::numbers::pi * h * h * h);
   }
-  /// The kernel's shape w(R) and dw/dR, without the normalisation; T is Real or Array2.
+  /// The kernel's shape w(R) and dw/dR, without the normalisation; T is Real or Lanes<N>.
   template <class T> static void shape(const T& R, T& w, T& dw_dR) {
     // (1 - R/2)+ written (x + |x|) / 2 (exact): zero beyond the support 2h, without a branch.
     using std::abs;

@@ -1,10 +1,12 @@
 // Kernels: normalisation, compact support, the derivative against a finite difference, and the
-// pair loop's two-lane evaluation against the scalar one.
+// pair loop's evaluation in lanes (two and four neighbours at a time) against the scalar one.
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <optional>
+#include <random>
 #include <vector>
 
 #include "rhs/pair_loop.hpp"
@@ -95,22 +97,26 @@ namespace {
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 }  // namespace
 
-// The pair loop evaluates two neighbours at once (rhs/pair_loop.hpp); its results are the
+// The pair loop evaluates several neighbours at once (rhs/pair_loop.hpp); its results are the
 // scalar ones only if every lane is rounded as the scalar code rounds it.
-TEMPLATE_TEST_CASE("kernels in two lanes give the scalar values bit for bit", "[kernel]", CubicSpline<2>,
-                   CubicSpline<3>, WendlandC2<2>, WendlandC2<3>) {
-  const TestType k(0.0026);
+template <class Kernel, int N> void check_kernel_lanes() {
+  const Kernel k(0.0026);
   for (double R = 0.0; R < 2.3; R += 0.0137) {
-    const Array2 r(R * k.h, (2.3 - R) * k.h);
-    Array2 W, dW;
+    const auto r = Lanes<N>::of([&](int l) { return (l % 2 == 0 ? R + 0.1 * l : 2.3 - R) * k.h; });
+    Lanes<N> W, dW;
     k.evaluate(r, W, dW);
-    for (int l = 0; l < 2; ++l) {
+    for (int l = 0; l < N; ++l) {
       double w, dw;
       k.evaluate(r[l], w, dw);
       CHECK(bits(W[l]) == bits(w));
       CHECK(bits(dW[l]) == bits(dw));
     }
   }
+}
+TEMPLATE_TEST_CASE("kernels in two and four lanes give the scalar values bit for bit", "[kernel]", CubicSpline<2>,
+                   CubicSpline<3>, WendlandC2<2>, WendlandC2<3>) {
+  check_kernel_lanes<TestType, 2>();
+  check_kernel_lanes<TestType, 4>();
 }
 
 TEST_CASE("the pair loop's smoothing in two lanes gives the pairwise values bit for bit", "[kernel]") {
@@ -120,8 +126,8 @@ TEST_CASE("the pair loop's smoothing in two lanes gives the pairwise values bit 
   const UniformSmoothing<CubicSpline<2>> uniform{CubicSpline<2>(1.3e-3)};
   auto check = [](const auto& smoothing, Index i, Index j0, Index j1, Real r0, Real r1) {
     const Index js[2] = {j0, j1};
-    const Array2 h_ij = smoothing.pair_h(i, js), r(r0, r1);
-    Array2 W, dW;
+    const Lanes<2> h_ij = smoothing.pair_h(i, js), r = Lanes<2>::of([&](int l) { return l == 0 ? r0 : r1; });
+    Lanes<2> W, dW;
     smoothing.evaluate(r, h_ij, W, dW);
     for (int l = 0; l < 2; ++l) {
       const Real h_pair = smoothing.pair_h(i, js[l]);
@@ -144,4 +150,104 @@ TEST_CASE("the pair loop's smoothing in two lanes gives the pairwise values bit 
           check(variable, i, j0, j1, R * h[i], (2.4 - R) * h[j1]);
           check(uniform, i, j0, j1, R * 1.3e-3, (2.4 - R) * 1.3e-3);
         }
+}
+
+namespace {
+/// The geometry of pair (i, j) one pair at a time, in inside_support_lanes's operations and
+/// order; nullopt outside the support.
+template <int D, class Smoothing>
+std::optional<PairGeom<D>> scalar_geometry(Index i, Index j, const Smoothing& kernel, const ParticleFields<D>& f) {
+  PairGeom<D> g;
+  g.r_ij = f.r[i] - f.r[j];
+  Real d2 = g.r_ij[0] * g.r_ij[0];
+  for (int c = 1; c < D; ++c) d2 += g.r_ij[c] * g.r_ij[c];
+  g.h_ij = kernel.pair_h(i, j);
+  if (d2 >= 4.0 * sq(g.h_ij)) return std::nullopt;
+  g.d_ij = std::sqrt(d2);
+  Real dW_dr;
+  kernel.evaluate(g.d_ij, g.h_ij, g.W_ij, dW_dr);
+  const Real a = d2 + 0.01 * (g.h_ij * g.h_ij), b = f.rho[i] + f.rho[j], q = 1.0 / (g.d_ij * a * b);
+  g.inv_r2_eta2 = g.d_ij * b * q;
+  g.inv_rho_sum = g.d_ij * a * q;
+  g.gradW_ij = (dW_dr * a * b * q) * g.r_ij;
+  return g;
+}
+
+/// Random particles in a box a few smoothing lengths wide, with their own h and density; every
+/// other particle's pair with particle 0 (at the box's centre) in two lanes, in four (SSE2's code), in four compiled
+/// for AVX2 where the processor has it, and one at a time.
+template <int D, class Smoothing> void check_pair_geometry(bool variable) {
+  const int n = 61;  // 59 neighbours: the last step of two lanes and of four partly filled
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<Real> u(0.0, 1.0);
+  std::vector<Vec<D>> r(n);
+  std::vector<Real> rho(n), h(n);
+  const Real side = D == 2 ? 8e-3 : 6e-3;  // about a third of the others inside particle 0's support
+  for (int k = 0; k < n; ++k) {
+    for (int c = 0; c < D; ++c) r[k][c] = side * u(gen);
+    rho[k] = 1000.0 * (0.98 + 0.04 * u(gen));
+    h[k] = variable ? 1.3e-3 * (1.0 + u(gen)) : 1.3e-3;
+  }
+  r[0] = Vec<D>::Constant(0.5 * side);
+  ParticleFields<D> f{};
+  f.r = r.data();
+  f.rho = rho.data();
+  f.h = h.data();
+  Smoothing kernel = [&] {
+    if constexpr (requires { Smoothing{h.data()}; }) return Smoothing{h.data()};
+    else return Smoothing{CubicSpline<D>(1.3e-3)};
+  }();
+  std::vector<Index> js;
+  for (Index j = 2; j < n; ++j) js.push_back(j);
+  std::vector<PairGeom<D>> expected;
+  std::vector<Index> expected_j;
+  for (Index j : js)
+    if (auto g = scalar_geometry<D>(0, j, kernel, f)) expected.push_back(*g), expected_j.push_back(j);
+  REQUIRE(expected.size() > 10);
+  REQUIRE(expected.size() < js.size());  // some neighbours outside the support
+  // And the scalar geometry is what its names say (to rounding).
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    const PairGeom<D>& g = expected[k];
+    const Index j = expected_j[k];
+    CHECK(g.inv_r2_eta2 == Approx(1.0 / (g.r_ij.squaredNorm() + 0.01 * sq(g.h_ij))).epsilon(1e-14));
+    CHECK(g.inv_rho_sum == Approx(1.0 / (rho[0] + rho[j])).epsilon(1e-14));
+    CHECK(g.d_ij == Approx(g.r_ij.norm()).epsilon(1e-14));
+  }
+  auto check = [&](const char* name, auto inside_support_of) {
+    INFO(name);
+    std::vector<NeighborGeom<D>> inside;
+    const std::size_t count = inside_support_of(inside);
+    REQUIRE(count == expected.size());
+    for (std::size_t k = 0; k < count; ++k) {
+      const PairGeom<D>& g = inside[k].g;
+      const PairGeom<D>& e = expected[k];
+      CHECK(inside[k].j == expected_j[k]);
+      for (int c = 0; c < D; ++c) {
+        CHECK(bits(g.r_ij[c]) == bits(e.r_ij[c]));
+        CHECK(bits(g.gradW_ij[c]) == bits(e.gradW_ij[c]));
+      }
+      CHECK(bits(g.d_ij) == bits(e.d_ij));
+      CHECK(bits(g.h_ij) == bits(e.h_ij));
+      CHECK(bits(g.W_ij) == bits(e.W_ij));
+      CHECK(bits(g.inv_rho_sum) == bits(e.inv_rho_sum));
+      CHECK(bits(g.inv_r2_eta2) == bits(e.inv_r2_eta2));
+    }
+  };
+  const Index* first = js.data();
+  const auto m = std::ptrdiff_t(js.size());
+  check("two lanes", [&](auto& inside) { return inside_support_lanes<D, 2>(0, first, m, kernel, f, inside); });
+  check("four lanes, SSE2", [&](auto& inside) { return inside_support_lanes<D, 4>(0, first, m, kernel, f, inside); });
+  check("the dispatched width", [&](auto& inside) { return inside_support<D>(0, first, m, kernel, f, inside); });
+#if defined(__x86_64__)
+  if (has_avx2()) check("four lanes, AVX2", [&](auto& inside) { return inside_support_avx2<D>(0, first, m, kernel, f, inside); });
+  else WARN("this processor has no AVX2: its four-lane code was not run");
+#endif
+}
+}  // namespace
+
+TEST_CASE("the pair geometry in two and four lanes is the scalar one bit for bit", "[kernel]") {
+  check_pair_geometry<2, UniformSmoothing<CubicSpline<2>>>(false);
+  check_pair_geometry<2, PairMeanSmoothing<2, CubicSpline<2>>>(true);
+  check_pair_geometry<3, UniformSmoothing<CubicSpline<3>>>(false);
+  check_pair_geometry<3, PairMeanSmoothing<3, CubicSpline<3>>>(true);
 }
