@@ -174,8 +174,8 @@ std::optional<PairGeom<D>> scalar_geometry(Index i, Index j, const Smoothing& ke
 }
 
 /// Random particles in a box a few smoothing lengths wide, with their own h and density; every
-/// other particle's pair with particle 0 (at the box's centre) in two lanes, in four (SSE2's code), in four compiled
-/// for AVX2 where the processor has it, and one at a time.
+/// other particle's pair with particle 0 (at the box's centre) in two lanes, in four (SSE2's
+/// code), in four compiled for AVX2 where the processor has it, and one at a time.
 template <int D, class Smoothing> void check_pair_geometry(bool variable) {
   const int n = 61;  // 59 neighbours: the last step of two lanes and of four partly filled
   std::mt19937 gen(7);
@@ -239,8 +239,10 @@ template <int D, class Smoothing> void check_pair_geometry(bool variable) {
   check("four lanes, SSE2", [&](auto& inside) { return inside_support_lanes<D, 4>(0, first, m, kernel, f, inside); });
   check("the dispatched width", [&](auto& inside) { return inside_support<D>(0, first, m, kernel, f, inside); });
 #if defined(__x86_64__)
-  if (has_avx2()) check("four lanes, AVX2", [&](auto& inside) { return inside_support_avx2<D>(0, first, m, kernel, f, inside); });
-  else WARN("this processor has no AVX2: its four-lane code was not run");
+  if (has_avx2())
+    check("four lanes, AVX2", [&](auto& inside) { return inside_support_avx2<D>(0, first, m, kernel, f, inside); });
+  else
+    WARN("this processor has no AVX2: its four-lane code was not run");
 #endif
 }
 }  // namespace
