@@ -12,13 +12,14 @@ using Index = std::int32_t;
 
 template <int D> using Vec = Eigen::Matrix<Real, D, 1>;
 template <int D> using Mat = Eigen::Matrix<Real, D, D>;
+/// GCC's vector type of N doubles (spelt out per N: GCC does not apply a dependent vector_size).
+template <int N> struct PackedReals;
+template <> struct PackedReals<2> { typedef Real type __attribute__((vector_size(2 * sizeof(Real)))); };
+template <> struct PackedReals<4> { typedef Real type __attribute__((vector_size(4 * sizeof(Real)))); };
 /// N values computed side by side, one per lane of a packed instruction: the pair loop's
 /// neighbours N at a time (2 in SSE2's registers, 4 in AVX2's). Each operation rounds each lane
 /// as the scalar operation rounds it (none is fused), so the lanes give the scalar results bit
 /// for bit, whichever the width. A scalar operand stands for all lanes.
-template <int N> struct PackedReals;  // GCC's vector types, N doubles (a dependent size is not applied)
-template <> struct PackedReals<2> { typedef Real type __attribute__((vector_size(2 * sizeof(Real)))); };
-template <> struct PackedReals<4> { typedef Real type __attribute__((vector_size(4 * sizeof(Real)))); };
 template <int N> struct Lanes {
   typename PackedReals<N>::type v;
 
