@@ -176,7 +176,8 @@ std::optional<PairGeom<D>> scalar_geometry(Index i, Index j, const Smoothing& ke
 /// Random particles in a box a few smoothing lengths wide, with their own h and density; every
 /// other particle's pair with particle 0 (at the box's centre) in two lanes, in four (SSE2's
 /// code), in four compiled for AVX2 where the processor has it, and one at a time.
-template <int D, class Smoothing> void check_pair_geometry(bool variable) {
+template <int D, class Smoothing> void check_pair_geometry() {
+  constexpr bool variable = !requires(Smoothing s) { s.kernel; };  // PairMeanSmoothing: per-particle h
   const int n = 61;  // 59 neighbours: the last step of two lanes and of four partly filled
   std::mt19937 gen(7);
   std::uniform_real_distribution<Real> u(0.0, 1.0);
@@ -194,7 +195,7 @@ template <int D, class Smoothing> void check_pair_geometry(bool variable) {
   f.rho = rho.data();
   f.h = h.data();
   Smoothing kernel = [&] {
-    if constexpr (requires { Smoothing{h.data()}; }) return Smoothing{h.data()};
+    if constexpr (variable) return Smoothing{h.data()};
     else return Smoothing{CubicSpline<D>(1.3e-3)};
   }();
   std::vector<Index> js;
@@ -248,8 +249,8 @@ template <int D, class Smoothing> void check_pair_geometry(bool variable) {
 }  // namespace
 
 TEST_CASE("the pair geometry in two and four lanes is the scalar one bit for bit", "[kernel]") {
-  check_pair_geometry<2, UniformSmoothing<CubicSpline<2>>>(false);
-  check_pair_geometry<2, PairMeanSmoothing<2, CubicSpline<2>>>(true);
-  check_pair_geometry<3, UniformSmoothing<CubicSpline<3>>>(false);
-  check_pair_geometry<3, PairMeanSmoothing<3, CubicSpline<3>>>(true);
+  check_pair_geometry<2, UniformSmoothing<CubicSpline<2>>>();
+  check_pair_geometry<2, PairMeanSmoothing<2, CubicSpline<2>>>();
+  check_pair_geometry<3, UniformSmoothing<CubicSpline<3>>>();
+  check_pair_geometry<3, PairMeanSmoothing<3, CubicSpline<3>>>();
 }
