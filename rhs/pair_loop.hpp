@@ -245,6 +245,10 @@ template <int D, class Smoothing, class Store, class... Terms>
 /// `neighbors` take part (e.g. a solid's own stress waves from its solid neighbours alone).
 template <int D> struct PairPass {
   NeighborRange neighbors;
+  /// The particles from here to the end of the pass's range are held (a clamp): a pass may skip
+  /// the pairs of two of them where its terms add nothing to them that is kept (the symmetric
+  /// pass does; SphRhs says where).
+  Index held_from = std::numeric_limits<Index>::max();
   virtual ~PairPass() = default;
   virtual void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const = 0;
 };

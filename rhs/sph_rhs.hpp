@@ -318,6 +318,11 @@ template <int D> class SphRhs final : public OdeSystem {
             when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
             when(Term::artificial_viscosity, viscosity), xsph);
         solid_internal_pass_->neighbors = {F, M};
+        // Two held particles (the clamp, which starts at rest and never moves) add only to their
+        // accelerations and XSPH shifts, which hold_clamped() discards; their velocity gradient,
+        // density and stress rates are sums of their relative velocity, zero. So their pairs are
+        // skipped, the same bits: half the gate's solid pairs, a quarter of the plate's.
+        solid_internal_pass_->held_from = s.clamp_begin;
       }
       if (corrected) {
         correction_pass_ = make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data()},
@@ -507,6 +512,8 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
   for (Index i = 0; i < n; ++i)  // the passes pick neighbours of a kind by index range
     if (P.kind[i] != (i < scene.solid_begin ? Kind::fluid : i < scene.n_moving ? Kind::solid : Kind::wall))
       throw std::logic_error("particles must be stored by kind: fluid, then solid, then walls");
+  for (Index i = scene.clamp_begin; i < scene.n_moving; ++i)  // held in place (hold_clamped)
+    if (P.velocity[i] != Vec<D>::Zero()) throw std::logic_error("clamped particles must start at rest");
   if (scene.has_solid() && !(scene.solid.rest_density > 0.0))
     throw std::logic_error("scene has solid particles but no solid material (set solid_begin = n_moving for fluid only)");
   if (scene.variable_spacing()) {

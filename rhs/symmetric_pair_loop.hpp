@@ -140,9 +140,10 @@ template <int D> class Slabs {
 /// the particles of neighbouring slabs share lines (a lattice stored row by row), and two
 /// threads writing them were slower than one (docs/performance.md, fourteenth round). The terms'
 /// pair rates must have the form of PairFlux, unless a term says it does not act between
-/// particles of one kind.
+/// particles of one kind. Particles from held_from on evaluate no pairs: a pair of two of them
+/// is skipped, one with a particle below held_from is evaluated by that one as before.
 template <int D, class Smoothing, class... Terms>
-[[gnu::flatten]] void sum_pairs_symmetric(Index begin, Index end, const Slabs<D>& slabs,
+[[gnu::flatten]] void sum_pairs_symmetric(Index begin, Index end, Index held_from, const Slabs<D>& slabs,
                                           const NeighborList<D>& neighbors, const Smoothing& kernel_in,
                                           const ParticleFields<D>& f_in,
                                           PairSumsOf<D, PairFluxOf<D, Terms...>>* sums, const Terms&... terms) {
@@ -164,14 +165,18 @@ template <int D, class Smoothing, class... Terms>
   // round). Then it helps with the others' runs. Which thread takes a slab does not change the
   // order of any particle's sums, which the rounds fix.
   const int threads = omp_get_max_threads();
+  // The particles of slab k that evaluate pairs: its first ones (index order), below held_from.
+  auto evaluating = [&slabs, held_from, end](Index k) {
+    return held_from >= end ? slabs.size(k) : Index(std::lower_bound(slabs.begin(k), slabs.end(k), held_from) - slabs.begin(k));
+  };
   auto round_split = [&](Index round) {
     const Index in_round = (slab_count - round + 2) / 3;
     Index total = 0;
-    for (Index m = 0; m < in_round; ++m) total += slabs.size(round + 3 * m);
-    return [=, &slabs](int t, int blocks) -> std::int64_t {
+    for (Index m = 0; m < in_round; ++m) total += evaluating(round + 3 * m);
+    return [=](int t, int blocks) -> std::int64_t {
       const std::int64_t target = std::int64_t(total) * t / blocks;
       Index m = 0;
-      for (std::int64_t before = 0; m < in_round && before < target; ++m) before += slabs.size(round + 3 * m);
+      for (std::int64_t before = 0; m < in_round && before < target; ++m) before += evaluating(round + 3 * m);
       return t >= blocks ? in_round : m;
     };
   };
@@ -188,7 +193,8 @@ template <int D, class Smoothing, class... Terms>
       }
       rounds[round].run([&](std::int64_t m) {
         const Index k = round + 3 * Index(m);
-        for (const Index* member = slabs.begin(k); member != slabs.end(k); ++member) {
+        const Index* const evaluating_end = slabs.begin(k) + evaluating(k);
+        for (const Index* member = slabs.begin(k); member != evaluating_end; ++member) {
           const Index i = *member;
           // The pairs i evaluates: its neighbours of higher index (so at least begin) below end.
           const Index* first = neighbors.higher(i);
@@ -253,7 +259,7 @@ struct SymmetricTermsPass final : PairPass<D> {
     slabs.sort(f.r, begin, end, neighbors.cutoff() + 2.0 * neighbors.skin());
     sums.resize(std::size_t(end - begin));
     std::apply([&](const auto&... t) {
-      sum_pairs_symmetric<D>(begin, end, slabs, neighbors, kernel, f, sums.data(), t...);
+      sum_pairs_symmetric<D>(begin, end, this->held_from, slabs, neighbors, kernel, f, sums.data(), t...);
       gather_pairs<D>(begin, end, NeighborRange{end, this->neighbors.end}, neighbors, kernel, f,
                       StartFromPairSums<D, Sums, Store>{sums.data(), &slabs, store}, t...);
     }, terms);

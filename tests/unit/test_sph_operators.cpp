@@ -137,7 +137,8 @@ template <int D> struct KeepRates {
 /// The fluid's terms over a jittered block of fluid with unequal masses above a layer of walls
 /// (or the solid's own terms over a block of solid beside that fluid), once with the gather loop
 /// and once with the symmetric sweep: the same rates up to rounding, and the symmetric sweep's bit
-/// for bit the same on 1, 3 or 70 threads and with a list built elsewhere within the skin.
+/// for bit the same on 1, 3 or 70 threads and with a list built elsewhere within the skin. The
+/// solid's also with held particles (check_held).
 template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) {
   const double dx = 0.01, skin = 0.2 * dx;
   std::mt19937 gen(variable_h ? 11 : solid ? 13 : 12);
@@ -197,16 +198,52 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
   const auto solid_terms = std::tuple(SolidStressForce<D>{}, VelocityGradient<D>{}, JaumannStressRate<D>{1e6}, Continuity<D>{},
                                       ArtificialStress<D>{30.0, 4.0}, ArtificialViscosity<D>{0.5, 20.0, 60.0},
                                       Xsph<D>{0.5, Kind::solid});
-  auto rates_of = [&](const auto& terms, auto kernel, bool symmetric, const NeighborList<D>& neighbors) {
+  auto rates_of = [&](const auto& terms, auto kernel, bool symmetric, const NeighborList<D>& neighbors,
+                      Index held_from = std::numeric_limits<Index>::max()) {
     std::vector<RateAccumulator<D>> out(N);
     auto pass = symmetric ? std::apply([&](const auto&... t) { return make_pass_of<SymmetricTermsPass, D>(begin, end, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms)
                           : std::apply([&](const auto&... t) { return make_pass<D>(begin, end, kernel, KeepRates<D>{&out}, std::tuple(t...)); }, terms);
     pass->neighbors = from;
+    pass->held_from = held_from;
     pass->run(neighbors, f);
     return out;
   };
   auto rates = [&](auto kernel, bool symmetric, const NeighborList<D>& neighbors) {
     return solid ? rates_of(solid_terms, kernel, symmetric, neighbors) : rates_of(fluid_terms, kernel, symmetric, neighbors);
+  };
+  // The solid's last third held at rest, as a clamp: the sweep that skips their pairs with each
+  // other gives the same bits for every rate but the held particles' accelerations and shifts
+  // (which SphRhs discards), and those do change (the pairs were skipped). Not so when the
+  // held particles move: their relative velocity then enters the kept rates.
+  auto check_held = [&](auto kernel) {
+    const Index H = F + 2 * (M - F) / 3;
+    const std::vector<Vec<D>> moving = v;
+    std::fill(v.begin() + H, v.begin() + M, Vec<D>::Zero());
+    auto kept_equal = [&](const RateAccumulator<D>& a, const RateAccumulator<D>& b) {
+      return a.drhodt == b.drhodt && a.velocity_gradient == b.velocity_gradient && a.dSdt == b.dSdt;
+    };
+    const auto all = rates_of(solid_terms, kernel, true, list), skipped = rates_of(solid_terms, kernel, true, list, H);
+    for (Index i = begin; i < H; ++i) {
+      const RateAccumulator<D>& a = all[std::size_t(i)];
+      const RateAccumulator<D>& b = skipped[std::size_t(i)];
+      REQUIRE((kept_equal(a, b) && a.dvdt == b.dvdt && a.xsph_shift == b.xsph_shift));
+    }
+    long accelerations_changed = 0;
+    for (Index i = H; i < end; ++i) {
+      REQUIRE(kept_equal(all[std::size_t(i)], skipped[std::size_t(i)]));
+      accelerations_changed += all[std::size_t(i)].dvdt != skipped[std::size_t(i)].dvdt;
+    }
+    CHECK(accelerations_changed > (end - H) / 2);
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(3);
+    const auto threaded = rates_of(solid_terms, kernel, true, list, H);
+    omp_set_num_threads(before);
+    for (Index i = begin; i < end; ++i) REQUIRE(threaded[std::size_t(i)].dvdt == skipped[std::size_t(i)].dvdt);
+    v = moving;
+    const auto all_moving = rates_of(solid_terms, kernel, true, list), skipped_moving = rates_of(solid_terms, kernel, true, list, H);
+    long kept_changed = 0;
+    for (Index i = H; i < end; ++i) kept_changed += !kept_equal(all_moving[std::size_t(i)], skipped_moving[std::size_t(i)]);
+    CHECK(kept_changed > (end - H) / 2);
   };
   auto check = [&](auto kernel) {
     const auto gathered = rates(kernel, false, list), symmetric = rates(kernel, true, list);
@@ -251,10 +288,14 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
                  r.velocity_gradient == s.velocity_gradient && r.dSdt == s.dSdt));
       }
   };
+  auto checks = [&](auto kernel) {
+    check(kernel);
+    if (solid) check_held(kernel);
+  };
   if (variable_h)
-    check(PairMeanSmoothing<D, CubicSpline<D>>{h.data()});
+    checks(PairMeanSmoothing<D, CubicSpline<D>>{h.data()});
   else
-    check(UniformSmoothing<CubicSpline<D>>{CubicSpline<D>(1.3 * dx)});
+    checks(UniformSmoothing<CubicSpline<D>>{CubicSpline<D>(1.3 * dx)});
   // A NaN position stops the sweep with a divergence, not a write out of its slabs.
   P.position[begin + 3][0] = std::numeric_limits<Real>::quiet_NaN();
   CHECK_THROWS_AS(rates(UniformSmoothing<CubicSpline<D>>{CubicSpline<D>(h_max)}, true, list), DivergenceError);
@@ -393,7 +434,8 @@ TEST_CASE("slabs are sorted as a brute-force sort sorts them, the same on 1 and 
   r[begin + 20000][0] = std::numeric_limits<Real>::quiet_NaN();
   CHECK_THROWS_AS(sorted(3), DivergenceError);
 }
-TEST_CASE("the solid's symmetric sweep gives the gather loop's rates, the same for any threads and list", "[sph]") {
+TEST_CASE("the solid's symmetric sweep gives the gather loop's rates, the same for any threads and list, "
+          "and skips the pairs of two held particles", "[sph]") {
   symmetric_sweep_test<2>(false, true);
   symmetric_sweep_test<2>(true, true);
   symmetric_sweep_test<3>(false, true);
