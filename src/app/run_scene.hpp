@@ -14,6 +14,7 @@
 #include "integrators/integrator.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/app/runner.hpp"
+#include "src/core/parallel.hpp"
 #include "src/io/checkpoint.hpp"
 #include "src/io/hdf5_frames.hpp"
 #include "src/io/probes_csv.hpp"
@@ -137,6 +138,8 @@ template <int D> int run_scene(const RunSetup& setup) {
     frames.open(dir);
   }
 
+  // Kept from frame to frame: refilled in place, its pages not faulted in again for every frame.
+  FrameData frame_data;
   auto write_outputs = [&](double t, bool probe, bool frame) {
     rhs.unpack(y.data());
     const Real* rho = y.data() + rhs.layout().density_offset();
@@ -149,15 +152,20 @@ template <int D> int run_scene(const RunSetup& setup) {
       table.rows.push_back(row);
     }
     if (frame) {
-      FrameData f;
+      FrameData& f = frame_data;
       f.time = t;
       f.count = std::size_t(scene.particles.size());
       f.position.assign(3 * f.count, 0.0);
       f.velocity.assign(3 * f.count, 0.0);
       f.displacement.assign(3 * f.count, 0.0);
       f.deviatoric_stress.assign(6 * f.count, 0.0);
-      f.von_mises.assign(f.count, 0.0);
+      f.von_mises.resize(f.count);
+      f.body.resize(f.count);
+      f.kind.resize(f.count);
+#pragma omp parallel for schedule(static) if (worth_a_team(24 * f.count))
       for (std::size_t i = 0; i < f.count; ++i) {
+        f.body[i] = scene.particles.body[i];
+        f.kind[i] = int(scene.particles.kind[i]);
         for (int d = 0; d < D; ++d) {
           f.position[3 * i + d] = rhs.positions()[i][d];
           f.velocity[3 * i + d] = rhs.velocities()[i][d];
@@ -174,10 +182,6 @@ template <int D> int run_scene(const RunSetup& setup) {
       f.pressure = rhs.pressures();
       f.density.assign(rho, rho + f.count);
       f.mass = scene.particles.mass;
-      for (std::size_t i = 0; i < f.count; ++i) {
-        f.body.push_back(scene.particles.body[i]);
-        f.kind.push_back(int(scene.particles.kind[i]));
-      }
       frames.write(f);
     }
   };
