@@ -238,7 +238,11 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
     omp_set_num_threads(3);
     const auto threaded = rates_of(solid_terms, kernel, true, list, H);
     omp_set_num_threads(before);
-    for (Index i = begin; i < end; ++i) REQUIRE(threaded[std::size_t(i)].dvdt == skipped[std::size_t(i)].dvdt);
+    for (Index i = begin; i < end; ++i) {
+      const RateAccumulator<D>& a = threaded[std::size_t(i)];
+      const RateAccumulator<D>& b = skipped[std::size_t(i)];
+      REQUIRE((kept_equal(a, b) && a.dvdt == b.dvdt && a.xsph_shift == b.xsph_shift));
+    }
     v = moving;
     const auto all_moving = rates_of(solid_terms, kernel, true, list), skipped_moving = rates_of(solid_terms, kernel, true, list, H);
     long kept_changed = 0;
