@@ -211,7 +211,9 @@ template <int D, class Smoothing, class Store, class... Terms>
     const Index i = Index(particle);
     const Index* first = neighbors.begin(i);
     const Index* last = neighbors.end(i);
-    if (!from.everything() && from.end == std::numeric_limits<Index>::max()) {
+    if (from.begin >= from.end) {
+      last = first;  // no neighbour in range (the solid's sweep after its own pairs): the stores alone
+    } else if (!from.everything() && from.end == std::numeric_limits<Index>::max()) {
       first = tail_from(first, last, from.begin);
     } else if (!from.everything()) {
       first = std::lower_bound(first, last, from.begin);

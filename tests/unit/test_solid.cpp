@@ -293,3 +293,16 @@ TEST_CASE("the semi-implicit stress update (Eq. 28) agrees with the Jaumann rate
   const Mat<2> Sn = semi_implicit_stress<2>(S, E, W, dt);
   CHECK(((Sn - S) / dt - (E + Sn * W.transpose() + W * Sn)).norm() < 1e-12);
 }
+
+TEST_CASE("the semi-implicit stress update solves Eq. 28 in 3D (the general solve)", "[solid]") {
+  Mat<3> S, E, G;
+  S << 1.0, 0.3, -0.2, 0.3, -0.5, 0.4, -0.2, 0.4, -0.5;
+  E << 0.2, 0.1, 0.05, 0.1, -0.4, -0.3, 0.05, -0.3, 0.2;
+  G << 0.1, 0.7, -0.3, -0.2, 0.4, 0.9, 0.5, -0.6, -0.5;
+  const Mat<3> W = 0.5 * (G - G.transpose());
+  const double dt = 0.01;
+  const Mat<3> Sn = semi_implicit_stress<3>(S, E, W, dt);
+  CHECK(((Sn - S) / dt - (E + Sn * W.transpose() + W * Sn)).norm() < 1e-12);
+  CHECK((Sn - Sn.transpose()).norm() < 1e-15);
+  CHECK((Sn - S).norm() > 1e-3);  // it moved
+}
