@@ -457,8 +457,10 @@ template <int D> class SphRhs final : public OdeSystem {
     Real a_max = 0.0;
     bool finite = true;
     const Index M = layout_.n_moving;
+    // A square root and two finiteness tests a particle: a team from half the usual count of
+    // values (the plate's 1400 particles: 3.7 -> 2.7 us a check on two threads).
 #pragma omp parallel for schedule(static) reduction(max : a_max) reduction(&& : finite) \
-    if (worth_a_team(std::size_t((D + 1) * (M - begin))))
+    if (worth_a_team(2 * std::size_t((D + 1) * (M - begin))))
     for (Index i = begin; i < M; ++i) {
       const Real a = layout_.velocity(ydot, i).norm();
       finite = finite && std::isfinite(a) && std::isfinite(ydot[layout_.density_offset() + i]);
