@@ -63,6 +63,7 @@ add_library(sphfsi_lib STATIC
   # The two longest units first, so the build overlaps them with the rest.
   rhs/sph_rhs_2d.cpp
   rhs/sph_rhs_3d.cpp
+  rhs/implicit_barrier.cpp
   src/scene/parameters.cpp
   src/io/hdf5_frames.cpp
   src/io/checkpoint.cpp
@@ -73,6 +74,7 @@ add_library(sphfsi_lib STATIC
   integrators/predictor_corrector.cpp
   integrators/arkode_erk.cpp
   integrators/arkode_mri.cpp
+  integrators/arkode_imex.cpp
   integrators/threaded_nvector.cpp
   integrators/integrator_factory.cpp
   integrators/integrator_state.cpp

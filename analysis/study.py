@@ -55,8 +55,10 @@ CFL_LADDER = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]
 RTOLS = ["1e-2", "1e-4", "1e-6"]
 
 PLATE = {"ci": ["dx=0.004", "t_end=0.05"], "docs": ["dx=0.004", "t_end=0.2"], "paper": ["t_end=0.6"]}
-# The gate single-rate at the paper's dt unless a member says otherwise (the dry run pins the
-# barrier's dt_b from it); its default is the multi-rate pc.
+# The gate single-rate at the paper's dt unless a member says otherwise; its default is the
+# multi-rate pc. Every member has the scene's own dt_b (the paper's rule, a constant of the scene):
+# the pc takes it implicitly, and an explicit member whose step is beyond the barrier's explicit
+# limit is refused by the run (reported as unstable, "explicit barrier limit").
 SINGLE_RATE = ["dt=3e-6", "substeps=1"]
 GATE = {"ci": SINGLE_RATE + ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.004"],
         "docs": SINGLE_RATE + ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.04"],
@@ -139,7 +141,7 @@ def read_record(folder):
 
 
 def dry_run(a, case, sets):
-    """A zero-length run for what the scene records: step scales, speeds, barrier step."""
+    """A zero-length run for what the scene records: step scales and speeds."""
     folder = os.path.join(a.out, "scene")
     subprocess.run([a.sphfsi, "run", case, "--out", folder, "--overwrite", "--no-plot", "--quiet", "--threads", "1",
                     *sum((["--set", s] for s in sets + ["t_end=1e-9", "frame_interval=1e-9", "probe_interval=1e-9",
@@ -147,14 +149,23 @@ def dry_run(a, case, sets):
     return read_record(folder)
 
 
-def physics_pins(record):
-    """Settings that keep the physics the same whatever the step: the barrier's dt_b is set by
-    the default step, so it is pinned to the value the default gives."""
-    return [f"barrier_dt={record['barrier_step_s']:.9g}"] if "barrier_step_s" in record else []
+def refusal(folder):
+    """The run's one-line refusal (exit 2, no run.json), or None."""
+    try:
+        with open(os.path.join(folder, "run.log")) as f:
+            lines = [line for line in f if "sphfsi: error:" in line]
+    except OSError:
+        return None
+    return lines[-1].strip() if lines else None
 
 
 def judge(folder):
     """Stability of one finished member: (verdict, reason, time of failure)."""
+    if not os.path.exists(os.path.join(folder, "run.json")):
+        why = refusal(folder) or ""
+        if "takes the barrier force explicitly" in why:
+            return "unstable", "explicit barrier limit", 0.0
+        return "not run", why, None
     r = read_record(folder)
     status = r.get("status", "")
     if status.startswith("failed"):
@@ -214,7 +225,7 @@ def stability(a):
     integrators = [i for i in INTEGRATORS if not a.integrators or i[0] in a.integrators.split(",")]
     record = dry_run(a, case, sets)
     unit = record["unit_cfl_step_s"]
-    common = sets + probe_settings(sets) + physics_pins(record)
+    common = sets + probe_settings(sets)
     ladder = [c for c in CFL_LADDER if c <= a.max_cfl]
 
     def fixed_name(lab, alpha, cfl):
@@ -366,7 +377,7 @@ def work_precision(a):
     case, sets, _, about = target_settings(a)
     record = dry_run(a, case, sets)
     unit = record["unit_cfl_step_s"]
-    common = sets + probe_settings(sets) + physics_pins(record)
+    common = sets + probe_settings(sets)
     members = {"reference": ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10",
                              f"cfl={a.reference_cfl:g}"]}
     fixed = [float(c) for c in a.fixed_cfls.split(",")]
@@ -458,8 +469,7 @@ def work_precision(a):
 
 def alpha(a):
     case, sets, alphas, about = target_settings(a)
-    record = dry_run(a, case, sets)
-    common = sets + probe_settings(sets) + physics_pins(record)
+    common = sets + probe_settings(sets)
     chosen = [i for i in INTEGRATORS if i[0] in (a.integrators or "pc,bs3,dp5").split(",")]
     members = {f"{lab}_alpha{al}": [f"integrator={spec}", f"alpha={al}"] for lab, spec, *_ in chosen for al in alphas}
     folders = run_members(a, case, common, members)

@@ -19,8 +19,8 @@ void declare_common_parameters(Parameters& p) {
   p.real_or_auto("checkpoint_interval", std::nullopt, "s", "simulated time between checkpoints (auto: 10 frame intervals; 0: only at the end)", C::non_negative);
   p.real("checkpoint_minutes", 10.0, "min", "wall-clock time between checkpoints (0: none by the clock)", C::non_negative);
   p.integer("checkpoint_keep", 3, "checkpoints kept in DIR/checkpoints (the newest)");
-  p.text("integrator", "pc", "pc, erk:TABLE_NAME (an ARKode explicit Butcher table) or mri:COUPLING (ARKode MRIStep, fluid slow, solid fast)");
-  p.integer("substeps", 1, "pc multi-rate: solid sub-steps per fluid step dt (1: single-rate; 0: as many as the solid's limit at substep_cfl needs); mri: solid steps per stage interval (unset or 0: from substep_cfl)", C::non_negative);
+  p.text("integrator", "pc", "pc, erk:TABLE_NAME (an ARKode explicit Butcher table), ark:PAIR (ARKode ARKStep ImEx, e.g. ark:ark324: the barrier force implicit) or mri:COUPLING (ARKode MRIStep, fluid slow, solid fast)");
+  p.integer("substeps", 1, "multi-rate solid sub-steps: pc, per fluid step dt (1: single-rate); mri, per stage interval; 0: as many as the solid's limit at substep_cfl needs (one for the single-rate integrators)", C::non_negative);
   p.real("rtol", 1e-4, "", "relative tolerance of adaptive ERK runs", C::positive);
   p.real("atol", 1e-4, "", "absolute tolerance of adaptive ERK runs, in units of each field's scale (dx, sqrt(g H), rho0)", C::positive);
   p.real("cfl", 0.2, "", "C_cfl of the step limit dt <= C_cfl h / (c0 + |v|max)", C::positive);

@@ -7,7 +7,6 @@
 #include "cases/common.hpp"
 #include "cases/registry.hpp"
 #include "cases/solid_common.hpp"
-#include "rhs/barrier_force.hpp"
 #include "src/io/reference_data.hpp"
 
 namespace sphfsi {
@@ -30,19 +29,32 @@ void declare(Parameters& p) {
   p.real("wall_height", 0.16, "m", "height of the left and end walls", C::positive);
   p.boolean("barrier", true, "barrier force between fluid and gate (Eq. 37-38)");
   p.real_or_auto("barrier_dt", std::nullopt, "s",
-                 "characteristic step dt_b of the barrier force (auto: dt, or the CFL step when dt is auto, times the barrier's one-step gain)", C::positive);
+                 "characteristic step dt_b of the barrier force, Eq. 37 (auto: the paper's dt at this resolution, "
+                 "3e-6 s at its set-up; stable: the run's first step times the barrier's one-step gain, the explicit schemes' rule)",
+                 C::positive, {"stable"});
   p.text("interface_normals", "ordered", "interface normals: ordered (Eq. 39-40) or colour (kernel gradient of the solid's colour function)",
          {"ordered", "colour"});
   p.real("level_probe_x", 0.05, "m", "where the water level is probed", C::positive);
   p.set_default("dx", "0.001");
   // The paper's single-rate dt = 3e-6 (substeps=1 dt=3e-6) is the reference; by default the
-  // fluid steps 5e-6 and the gate sub-cycles twice in each (docs/performance.md: the same tip
-  // RMSE against the experiment within 0.13 mm, 1.7x fewer fluid evaluations).
+  // fluid steps 5e-6 and the gate sub-cycles as its own limit needs (twice at the paper's
+  // set-up; docs/performance.md: the same tip RMSE against the experiment within 0.13 mm, 1.7x
+  // fewer fluid evaluations).
   p.set_default("dt", "5e-6");
-  p.set_default("substeps", "2");
+  p.set_default("substeps", "0");
   p.set_default("t_end", "0.4");
   p.set_default("frame_interval", "0.01");
   p.set_default("probe_interval", "0.001");
+}
+
+/// The barrier's dt_b by the paper's rule, read as "the paper's dt at this resolution": its
+/// 3e-6 s at its set-up (gate particles 1 mm apart, h = 1.3 dx, the rubber of §6.3), elsewhere
+/// the same CFL number of the solid's P wave over its smoothing length. A property of the scene
+/// alone: the integrator and its step do not enter it.
+Real paper_barrier_step(Real solid_smoothing_length, Real solid_wave_speed) {
+  const Real paper_h = 1.3 * 0.001;
+  const Real paper_c = SolidMaterial{1100.0, 2e7, 4.27e6}.wave_speed();
+  return 3e-6 * (solid_smoothing_length / paper_h) * (paper_c / solid_wave_speed);
 }
 
 /// The spacing a `_or_auto` parameter resolves to.
@@ -141,16 +153,12 @@ Scene<2> build(const Parameters& p) {
   s.interface_chains = {chain};
   if (p.get_bool("barrier")) {
     s.terms.insert(Term::barrier_force);
-    const auto dt = p.get_real_or_auto("dt"), dt_b = p.get_real_or_auto("barrier_dt");
-    // dt_b: the paper's dt (or the CFL step), raised to the smallest step at which the barrier
-    // cannot reverse an approaching pair within one step; at the paper's dt itself the barrier
-    // reverses the approach several-fold each step and the run diverges (docs/validation.md).
-    // The CFL step is the fluid's when the pc sub-cycles the gate (the barrier acts at the
-    // fluid's step), else that of the fastest wave.
-    const bool multirate = p.get_text("integrator") == "pc" && p.get_integer("substeps") != 1;
-    const Real c_step = multirate ? s.fluid.sound_speed : std::max(s.fluid.sound_speed, s.solid.wave_speed());
-    const Real step = dt ? *dt : s.options.cfl * h_factor * dx_min / c_step;
-    s.solid_options.barrier_step = dt_b ? *dt_b : step * std::max(1.0, barrier_gain(s));
+    const auto dt_b = p.get_real_or_auto("barrier_dt");
+    // At the paper's dt_b an explicit step of the paper's size reverses approaching pairs
+    // several-fold and diverges (docs/validation.md): the pc takes the barrier implicitly
+    // (src/app/time_stepping.hpp), and `stable` keeps the explicit schemes' rule.
+    s.solid_options.barrier_step_from_run = p.get_word("barrier_dt") == "stable";
+    s.solid_options.barrier_step = dt_b ? *dt_b : paper_barrier_step(h_factor * dx_s, s.solid.wave_speed());
   }
   s.solid_options.normals = p.get_text("interface_normals") == "colour" ? InterfaceNormals::colour : InterfaceNormals::ordered;
 

@@ -4,6 +4,7 @@
 #include <arkode/arkode_mristep.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,16 +17,21 @@ namespace sphfsi {
 
 namespace {
 
-/// The explicit couplings of SUNDIALS 6.4 and an inner explicit table of the same order for
-/// each: Knoth-Wolke 3 (three stages), and for order 4 Zonneveld 5-3-4, classical RK4 with a
-/// fifth stage for its embedding, which the fixed fast steps leave out.
+/// The couplings of SUNDIALS 6.4 and an inner explicit table of the same order for each:
+/// Knoth-Wolke 3 (three stages), and for order 4 Zonneveld 5-3-4, classical RK4 with a fifth
+/// stage for its embedding, which the fixed fast steps leave out. The ImEx couplings take the
+/// slow part's implicit part (OdeSystem::rhs_implicit) implicitly.
 struct Coupling {
   const char* name;
   const char* inner_table;
+  bool imex;
 };
-constexpr Coupling couplings[] = {{"ARKODE_MIS_KW3", "ARKODE_KNOTH_WOLKE_3_3"},
-                                  {"ARKODE_MRI_GARK_ERK33a", "ARKODE_KNOTH_WOLKE_3_3"},
-                                  {"ARKODE_MRI_GARK_ERK45a", "ARKODE_ZONNEVELD_5_3_4"}};
+constexpr Coupling couplings[] = {{"ARKODE_MIS_KW3", "ARKODE_KNOTH_WOLKE_3_3", false},
+                                  {"ARKODE_MRI_GARK_ERK33a", "ARKODE_KNOTH_WOLKE_3_3", false},
+                                  {"ARKODE_MRI_GARK_ERK45a", "ARKODE_ZONNEVELD_5_3_4", false},
+                                  {"ARKODE_IMEX_MRI_GARK3a", "ARKODE_KNOTH_WOLKE_3_3", true},
+                                  {"ARKODE_IMEX_MRI_GARK3b", "ARKODE_KNOTH_WOLKE_3_3", true},
+                                  {"ARKODE_IMEX_MRI_GARK4", "ARKODE_ZONNEVELD_5_3_4", true}};
 
 /// An explicit Runge-Kutta method: a_ij, b_i, c_i, without the trailing stages of zero weight.
 struct ExplicitTable {
@@ -85,6 +91,23 @@ struct ArkodeMri::Impl : ArkodeErrors {
   static int slow_rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
     Impl& m = *static_cast<Impl*>(data);
     return m.call([&] { m.system->rhs_slow(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  // ImEx couplings: the slow part less its implicit part, and the implicit part.
+  static int slow_explicit_rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
+    Impl& m = *static_cast<Impl*>(data);
+    return m.call([&] { m.system->rhs_slow_explicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  static int slow_implicit_rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
+    Impl& m = *static_cast<Impl*>(data);
+    return m.call([&] { m.system->rhs_implicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  static int jacobian_setup(realtype t, N_Vector y, N_Vector, void* data) {
+    Impl& m = *static_cast<Impl*>(data);
+    return m.call([&] { m.system->prepare_implicit_jacobian(t, N_VGetArrayPointer(y)); });
+  }
+  static int jacobian_times(N_Vector v, N_Vector jv, realtype, N_Vector, N_Vector, void* data, N_Vector) {
+    Impl& m = *static_cast<Impl*>(data);
+    return m.call([&] { m.system->implicit_jacobian_times(N_VGetArrayPointer(v), N_VGetArrayPointer(jv)); });
   }
   /// The fast part's rate on all of y: it writes its own components; on the others it is zero
   /// by definition (MRIStep asks for it at the start of each slow step).
@@ -169,8 +192,13 @@ struct ArkodeMri::Impl : ArkodeErrors {
     }, std::size_t(n_forcing));
   }
 
+  N_Vector atol = nullptr;           // ImEx: the Newton iteration's weights
+  SUNLinearSolver linear = nullptr;  // ImEx: SPGMR on f_I's Jacobian-times-vector
+
   ~Impl() {
     if (mem) MRIStepFree(&mem);
+    if (linear) SUNLinSolFree(linear);
+    if (atol) N_VDestroy(atol);
     if (inner_stepper) MRIStepInnerStepper_Free(&inner_stepper);
     if (y) N_VDestroy(y);
     if (context) SUNContext_Free(&context);
@@ -183,7 +211,7 @@ ArkodeMri::ArkodeMri(const std::string& coupling_name, const IntegratorSettings&
                                    [&](const Coupling& c) { return coupling_name == c.name; });
   if (found == std::end(couplings)) {
     std::ostringstream msg;
-    msg << "unknown MRI coupling '" << coupling_name << "' (explicit couplings:";
+    msg << "unknown MRI coupling '" << coupling_name << "' (couplings:";
     for (const auto& n : coupling_names()) msg << ' ' << n;
     msg << ')';
     throw InputError(msg.str());
@@ -191,12 +219,18 @@ ArkodeMri::ArkodeMri(const std::string& coupling_name, const IntegratorSettings&
   if (!(settings.fixed_step > 0.0)) throw InputError("the mri integrators take a fixed slow step: set dt");
   if (settings.substeps < 0) throw InputError("substeps must not be negative");
   inner_table_ = found->inner_table;
+  imex_ = found->imex;
   MRIStepCoupling c = MRIStepCoupling_LoadTableByName(coupling_name.c_str());
   order_ = c->q;
   MRIStepCoupling_Free(c);
 }
 
 ArkodeMri::~ArkodeMri() { delete impl_; }
+
+bool ArkodeMri::is_imex(const std::string& coupling_name) {
+  return std::any_of(std::begin(couplings), std::end(couplings),
+                     [&](const Coupling& c) { return c.imex && coupling_name == c.name; });
+}
 
 void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
   if (!system.has_fast_part()) throw InputError("the mri integrators need a system with a fast part (fluid and solid)");
@@ -221,10 +255,22 @@ void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
   m.check(MRIStepInnerStepper_SetFullRhsFn(m.inner_stepper, &Impl::fast_rhs), "MRIStepInnerStepper_SetFullRhsFn");
   m.check(MRIStepInnerStepper_SetResetFn(m.inner_stepper, &Impl::reset), "MRIStepInnerStepper_SetResetFn");
 
-  m.mem = MRIStepCreate(&Impl::slow_rhs, nullptr, t0, m.y, m.inner_stepper, m.context);
+  m.mem = imex_ ? MRIStepCreate(&Impl::slow_explicit_rhs, &Impl::slow_implicit_rhs, t0, m.y, m.inner_stepper, m.context)
+                : MRIStepCreate(&Impl::slow_rhs, nullptr, t0, m.y, m.inner_stepper, m.context);
   if (!m.mem) throw std::runtime_error("MRIStepCreate failed");
   m.check(MRIStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "MRIStepSetErrHandlerFn");
   m.check(MRIStepSetUserData(m.mem, &m), "MRIStepSetUserData");
+  if (imex_) {  // as ArkodeImex: Newton with SPGMR on f_I's Jacobian-times-vector
+    m.atol = N_VNew_Serial(n, m.context);
+    use_threaded_operations(m.atol);
+    system.component_scales(N_VGetArrayPointer(m.atol));
+    N_VScale(settings_.atol, m.atol, m.atol);
+    m.check(MRIStepSVtolerances(m.mem, settings_.rtol, m.atol), "MRIStepSVtolerances");
+    m.linear = SUNLinSol_SPGMR(m.y, SUN_PREC_NONE, 30, m.context);
+    if (!m.linear) throw std::runtime_error("SUNLinSol_SPGMR failed");
+    m.check(MRIStepSetLinearSolver(m.mem, m.linear, nullptr), "MRIStepSetLinearSolver");
+    m.check(MRIStepSetJacTimes(m.mem, &Impl::jacobian_setup, &Impl::jacobian_times), "MRIStepSetJacTimes");
+  }
   MRIStepCoupling coupling = MRIStepCoupling_LoadTableByName(coupling_.c_str());
   const int set = MRIStepSetCoupling(m.mem, coupling);  // MRIStep keeps a copy
   MRIStepCoupling_Free(coupling);

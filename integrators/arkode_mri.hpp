@@ -15,7 +15,9 @@ namespace sphfsi {
 /// its exact integral once per stage interval, so the many fast steps cost no whole-state vector
 /// work (ARKStep as the inner stepper spent a quarter of the paper's gate on it). Each stage
 /// interval takes `substeps` fast steps, or with substeps = 0 the fewest equal ones within the
-/// fast part's limit (OdeSystem::max_fast_step) at the start of the slow step.
+/// fast part's limit (OdeSystem::max_fast_step) at the start of the slow step. The ImEx couplings
+/// (ARKODE_IMEX_MRI_GARK*) take the slow part's implicit part (the barrier force) implicitly, by
+/// SUNDIALS' Newton iteration with SPGMR on its Jacobian-times-vector.
 class ArkodeMri final : public Integrator {
  public:
   ArkodeMri(const std::string& coupling_name, const IntegratorSettings& settings);
@@ -32,9 +34,13 @@ class ArkodeMri final : public Integrator {
   IntegratorStats stats() const override;
   std::string name() const override { return "mri:" + coupling_; }
   int order() const override { return order_; }
-  std::string notes() const override { return "inner (fast) table " + inner_table_; }
+  std::string notes() const override {
+    return "inner (fast) table " + inner_table_ + (imex_ ? "; ImEx: the slow part's implicit part implicit (Newton, SPGMR)" : "");
+  }
+  /// Whether the coupling is ImEx (takes the system's implicit part implicitly).
+  static bool is_imex(const std::string& coupling_name);
 
-  /// The explicit couplings offered, by name.
+  /// The couplings offered, by name.
   static const std::vector<std::string>& coupling_names();
 
   struct Impl;
@@ -42,6 +48,7 @@ class ArkodeMri final : public Integrator {
  private:
   std::string coupling_;
   std::string inner_table_;
+  bool imex_ = false;
   IntegratorSettings settings_;
   int order_ = 0;
   double t_ = 0.0;

@@ -34,6 +34,7 @@ struct IntegratorSettings {
   int substeps = 1;         // pc: fast sub-steps per step (multi-rate); 0: from the stability limits
   double rtol = 1e-4;
   double atol = 1e-4;       // times each component's natural scale
+  bool implicit = false;    // pc: the system's implicit part (OdeSystem::solve_implicit) by backward Euler
 };
 
 class Integrator {

@@ -20,15 +20,36 @@ void PredictorCorrector::initialize(OdeSystem& system, double t0, Real* y) {
     fast_part_ = system.fast_components();
     slow_part_ = complement(fast_part_, system.size());
   }
+  if (implicit_ && !system.has_implicit_part()) throw InputError("ImEx pc needs a system with an implicit part");
+}
+
+void PredictorCorrector::whole_rate(double t, const Real* y, Real* rate) {
+  if (implicit_) system_->rhs_explicit(t, y, rate);
+  else system_->rhs(t, y, rate);
+}
+void PredictorCorrector::slow_rate(double t, const Real* y, Real* rate) {
+  if (implicit_) system_->rhs_slow_explicit(t, y, rate);
+  else system_->rhs_slow(t, y, rate);
+}
+void PredictorCorrector::predict(double dt) {
+  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data(), everything_);
+  if (implicit_) system_->solve_implicit(t_ + 0.5 * dt, 0.5 * dt, half_.data());
+  system_->finish_stage(t_ + 0.5 * dt, half_.data());
+}
+void PredictorCorrector::add_implicit_rate(double t, const Real* y, Real* rate) {
+  if (!implicit_) return;
+  implicit_rate_.resize(system_->size());
+  system_->rhs_implicit(t, y, implicit_rate_.data());
+  for_each_component(everything_, [&](std::size_t k) { rate[k] += implicit_rate_[k]; });
 }
 
 void PredictorCorrector::evaluate_start() {
   if (!multirate()) {
-    system_->rhs(t_, y_, rate_.data());
+    whole_rate(t_, y_, rate_.data());
     return;
   }
   system_->rhs_fast(t_, y_, fast_.data());
-  system_->rhs_slow(t_, y_, slow_.data());
+  slow_rate(t_, y_, slow_.data());
   sum_parts(everything_);  // fast_ stays zero off the fast part's components
 }
 
@@ -38,9 +59,9 @@ void PredictorCorrector::sum_parts(const ComponentRanges& part) {
 
 void PredictorCorrector::multirate_step(double dt, int m) {
   // Predictor: the whole system's rate at y_n; then the slow rate at the midpoint, held.
-  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data(), everything_);
-  system_->finish_stage(t_ + 0.5 * dt, half_.data());
-  system_->rhs_slow(t_ + 0.5 * dt, half_.data(), slow_.data());
+  predict(dt);
+  slow_rate(t_ + 0.5 * dt, half_.data(), slow_.data());
+  add_implicit_rate(t_ + 0.5 * dt, half_.data(), slow_.data());
   // Corrector: m predictor-corrector sub-steps of z' = slow + f_fast(z) from y_n, in place, on
   // the fast part's components. The first sub-step reuses f_fast(y_n); increment() reads the
   // fast part's last evaluation, which is of the sub-step's own starting state.
@@ -66,9 +87,9 @@ void PredictorCorrector::multirate_step(double dt, int m) {
 }
 
 void PredictorCorrector::step(double dt) {
-  system_->increment(y_, 0.5 * dt, rate_.data(), half_.data(), everything_);
-  system_->finish_stage(t_ + 0.5 * dt, half_.data());
-  system_->rhs(t_ + 0.5 * dt, half_.data(), rate_.data());
+  predict(dt);
+  whole_rate(t_ + 0.5 * dt, half_.data(), rate_.data());
+  add_implicit_rate(t_ + 0.5 * dt, half_.data(), rate_.data());
   system_->increment(y_, dt, rate_.data(), y_, everything_);
   system_->finish_stage(t_ + dt, y_);
   stats_.rhs_evaluations += 2;

@@ -19,9 +19,19 @@ namespace sphfsi {
 /// OdeSystem::max_fast_step). Only the fast part's components (OdeSystem::fast_components) are
 /// sub-stepped with their sub-stages; the others take the m sub-steps' increments of the held
 /// slow rate alone.
+///
+/// ImEx (implicit = true, for a system with an implicit part f_I): the predictor takes the stiff
+/// part by backward Euler, the corrector takes it at the predicted midpoint,
+///   y_half = S(dt/2)[y_n + dt/2 f_E(y_n)];   y_{n+1} = y_n + dt (f_E + f_I)(y_half),
+/// where S(g)[a] solves z = a + g f_I(z) (OdeSystem::solve_implicit). Still second order; for a
+/// linear damping f_I = -lambda v the step multiplies v by (1 - lambda dt/2) / (1 + lambda dt/2),
+/// |.| <= 1 at any step (A-stable), so f_E's limits alone set the step. Multi-rate, the held
+/// slow rate is (f_slow - f_I + f_I)(y_half) in the same way, so the fast part's sub-steps (the
+/// gate) and the slow components (the water) see one and the same barrier over the step.
 class PredictorCorrector final : public Integrator {
  public:
-  explicit PredictorCorrector(double fixed_step, int substeps = 1) : fixed_step_(fixed_step), substeps_(substeps) {}
+  explicit PredictorCorrector(double fixed_step, int substeps = 1, bool implicit = false)
+      : fixed_step_(fixed_step), substeps_(substeps), implicit_(implicit) {}
   void initialize(OdeSystem& system, double t0, Real* y) override;
   bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
   IntegratorState save() const override;
@@ -29,6 +39,9 @@ class PredictorCorrector final : public Integrator {
   double time() const override { return t_; }
   IntegratorStats stats() const override { return stats_; }
   std::string name() const override { return substeps_ == 1 ? "pc" : "pc-multirate"; }
+  std::string notes() const override {
+    return implicit_ ? "ImEx: the system's implicit part by backward Euler over each stage" : "";
+  }
   int order() const override { return 2; }
 
  private:
@@ -38,9 +51,17 @@ class PredictorCorrector final : public Integrator {
   void evaluate_start();
   void sum_parts(const ComponentRanges& part);  // rate_ = slow_ + fast_ on the part
   bool multirate() const { return substeps_ != 1; }
+  // The whole rate and the slow part's: f or f_E (ImEx).
+  void whole_rate(double t, const Real* y, Real* rate);
+  void slow_rate(double t, const Real* y, Real* rate);
+  /// half_ = y_ + dt/2 rate_, its implicit part solved (ImEx), its recomputed fields.
+  void predict(double dt);
+  /// rate += f_I(t, y) (ImEx).
+  void add_implicit_rate(double t, const Real* y, Real* rate);
 
   double fixed_step_;
   int substeps_;
+  bool implicit_;
   OdeSystem* system_ = nullptr;
   Real* y_ = nullptr;
   double t0_ = 0.0, t_ = 0.0;
@@ -49,7 +70,7 @@ class PredictorCorrector final : public Integrator {
   ComponentRanges everything_;
   // Multi-rate only: the rates of the two parts, and the components the fast part changes
   // (sub-stepped) and the others (advanced by the slow rate alone).
-  std::vector<Real> slow_, fast_;
+  std::vector<Real> slow_, fast_, implicit_rate_;
   ComponentRanges fast_part_, slow_part_;
   IntegratorStats stats_;
 };

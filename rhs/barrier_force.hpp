@@ -4,7 +4,8 @@
 //   f_a = (1/3) (-(v_ab . n_b) / dt_b) ((1 - R/4) / (R/4)) n_b   when v_ab . n_b < 0, else 0,
 //   R = |r_ab| / h, 0 < R < 2,
 // and m_b f_b = -m_a f_a on b (Newton's third law). dt_b is the scene's fixed characteristic
-// step (METHOD §5a), so the right-hand side stays a function of (t, y).
+// step (METHOD §5a), so the right-hand side stays a function of (t, y). The same force as the
+// implicit part of an ImEx split: implicit_barrier.hpp.
 #include <algorithm>
 #include <vector>
 
@@ -70,21 +71,21 @@ template <int D> Real barrier_gain(const Scene<D>& s) {
 
 /// On fluid particle i from each interface solid neighbour j (normal non-zero).
 template <int D> struct BarrierOnFluid {
-  Real inv_dt;  // 1 / dt_b [1/s]
+  const Real* inv_dt;  // 1 / dt_b [1/s]; the system sets it to 0 for its explicit part alone (f_E)
   static constexpr bool acts_between_one_kind = false;  // fluid-solid pairs only: a symmetric sweep of the fluid skips it
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     if (f.kind[j] != Kind::solid || f.normal[j].isZero()) return;
-    acc.dvdt += barrier_acceleration<D>(f.v[i] - f.v[j], f.normal[j], g.d_ij, g.h_ij, inv_dt);
+    acc.dvdt += barrier_acceleration<D>(f.v[i] - f.v[j], f.normal[j], g.d_ij, g.h_ij, *inv_dt);
   }
 };
 
 /// The reaction on interface solid particle i from each fluid neighbour j: the same pair force
 /// with the opposite sign, per unit mass of i.
 template <int D> struct BarrierReaction {
-  Real inv_dt;
+  const Real* inv_dt;
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     if (f.kind[j] != Kind::fluid || f.normal[i].isZero()) return;
-    acc.dvdt -= (f.m[j] / f.m[i]) * barrier_acceleration<D>(f.v[j] - f.v[i], f.normal[i], g.d_ij, g.h_ij, inv_dt);
+    acc.dvdt -= (f.m[j] / f.m[i]) * barrier_acceleration<D>(f.v[j] - f.v[i], f.normal[i], g.d_ij, g.h_ij, *inv_dt);
   }
 };
 

@@ -17,6 +17,7 @@
 #include "rhs/equation_of_state.hpp"
 #include "rhs/free_surface.hpp"
 #include "rhs/gravity.hpp"
+#include "rhs/implicit_barrier.hpp"
 #include "rhs/interface_normal.hpp"
 #include "rhs/laminar_viscosity.hpp"
 #include "rhs/jaumann_stress_rate.hpp"
@@ -152,6 +153,41 @@ template <int D> class SphRhs final : public OdeSystem {
     if (solid_coupling_pass_) solid_coupling_pass_->run(neighbors_, fields_);
     end_evaluation(ydot, start);
   }
+  /// The ImEx split: f_I is the barrier force (on the fluid and its reaction on the gate), f_E
+  /// the same passes with the barrier's 1/dt_b set to zero.
+  bool has_implicit_part() const override { return scene_.has(Term::barrier_force); }
+  void rhs_explicit(Real t, const Real* y, Real* ydot) override {
+    BarrierOff off(barrier_inv_step_);
+    rhs(t, y, ydot);
+  }
+  void rhs_slow_explicit(Real t, const Real* y, Real* ydot) override {
+    BarrierOff off(barrier_inv_step_);
+    rhs_slow(t, y, ydot);
+  }
+  void rhs_implicit(Real, const Real* y, Real* ydot) override {
+    std::fill(ydot, ydot + size(), 0.0);
+    collect_barrier_pairs(y);
+    barrier_.add_accelerations(layout_, y, ydot);
+  }
+  void prepare_implicit_jacobian(Real, const Real* y) override {
+    collect_barrier_pairs(y);
+    barrier_.linearize(layout_, y);
+  }
+  void implicit_jacobian_times(const Real* w, Real* jw) override {
+    std::fill(jw, jw + size(), 0.0);
+    barrier_.add_jacobian_times(layout_, w, jw);
+  }
+  /// The barrier's stage equation, by implicit_barrier.hpp's active-set solve over the
+  /// interface pairs at z's positions.
+  void solve_implicit(Real, Real gamma, Real* z) override {
+    if (!has_implicit_part()) return;
+    collect_barrier_pairs(z);
+    implicit_iterations_ += barrier_.solve(layout_, gamma, z);
+    ++implicit_solves_;
+  }
+  long implicit_solves() const { return implicit_solves_; }
+  long implicit_iterations() const { return implicit_iterations_; }
+
   /// The slow part's limit: the fluid's sound speed in place of the solid's waves.
   Real max_slow_step(Real, const Real* y) override {
     return max_step(y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed(), limits_);
@@ -253,6 +289,24 @@ template <int D> class SphRhs final : public OdeSystem {
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
+  /// Sets the barrier's 1/dt_b to zero for one evaluation (f_E of the ImEx split).
+  struct BarrierOff {
+    Real& inv_step;
+    Real kept;
+    explicit BarrierOff(Real& s) : inv_step(s), kept(s) { inv_step = 0.0; }
+    ~BarrierOff() { inv_step = kept; }
+  };
+
+  /// The barrier's pairs at y's positions: the moving particles' fields, the neighbour list
+  /// (rebuilt if they moved beyond its skin) and the interface normals of y.
+  void collect_barrier_pairs(const Real* y) {
+    unpack(y, 0, layout_.n_moving);
+    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
+    update_normals();
+    barrier_.collect(neighbors_, interface_, position_.data(), normal_.data(), smoothing_length_.data(),
+                     scene_.particles.mass.data(), layout_.solid_begin, scene_.clamp_begin, barrier_inv_step_);
+  }
+
   /// The explicit limits (METHOD §5a) for waves of speed c, from the rates of the last evaluation.
   Real max_step(const Real* y, Real c, const StepLimits& limits) const {
     Real v_max = 0.0;
@@ -274,9 +328,10 @@ template <int D> class SphRhs final : public OdeSystem {
     const auto& s = scene_;
     const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
     auto when = [&](Term t, auto term) { return s.has(t) ? std::optional(term) : std::nullopt; };
-    const Real inv_barrier_step = s.has(Term::barrier_force) ? 1.0 / s.solid_options.barrier_step : 0.0;
+    barrier_inv_step_ = s.has(Term::barrier_force) ? 1.0 / s.solid_options.barrier_step : 0.0;
     if (s.has(Term::barrier_force) && !(s.solid_options.barrier_step > 0.0))
       throw std::logic_error("the barrier force needs a characteristic step");
+    const Real* inv_barrier_step = &barrier_inv_step_;
     const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
     // The fluid's pairs with each other evaluated once for both particles (half the work;
     // docs/performance.md, fourteenth round), those with walls and solid from the fluid's side.
@@ -492,6 +547,10 @@ template <int D> class SphRhs final : public OdeSystem {
   std::unique_ptr<PairPass<D>> solid_internal_pass_, solid_coupling_pass_;  // see rhs_fast()
   std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_, correction_pass_;
   Real a_max_ = 0.0;
+  Real barrier_inv_step_ = 0.0;  // 1 / dt_b, read by the barrier's terms; 0 while f_E is evaluated
+  std::vector<Index> interface_;  // the interface particles, sorted
+  ImplicitBarrier<D> barrier_;
+  long implicit_solves_ = 0, implicit_iterations_ = 0;
   long evaluations_ = 0;
   double seconds_ = 0.0;
 };
@@ -533,6 +592,8 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
       if (i < scene.solid_begin || i >= scene.n_moving) throw std::logic_error("interface particles must be solid");
       on_interface_[i] = 1;
     }
+  for (Index i = 0; i < n; ++i)
+    if (on_interface_[i]) interface_.push_back(i);
   position_ = P.position;
   velocity_.assign(std::size_t(n), Vec<D>::Zero());
   pressure_.assign(std::size_t(n), 0.0);

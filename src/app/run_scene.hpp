@@ -14,6 +14,7 @@
 #include "integrators/integrator.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/app/runner.hpp"
+#include "src/app/time_stepping.hpp"
 #include "src/core/parallel.hpp"
 #include "src/io/checkpoint.hpp"
 #include "src/io/hdf5_frames.hpp"
@@ -54,28 +55,13 @@ template <int D> int run_scene(const RunSetup& setup) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
   check_run_size(p);
 
-  const Scene<D> scene = [&] {
+  Scene<D> scene = [&] {
     if constexpr (D == 2) return setup.info->build_2d(p);
     else return setup.info->build_3d(p);
   }();
   check_inside_domain(scene);
-
-  IntegratorSettings settings;
-  settings.spec = p.get_text("integrator");
-  settings.fixed_step = p.get_real_or_auto("dt").value_or(0.0);
-  // Sub-cycling is the multi-rate integrators': an ERK run ignores a case's default, not a request.
-  // An MRI run counts its fast steps per stage interval, so a case's pc default does not carry
-  // over: unless given, they follow from substep_cfl.
-  const bool mri = settings.spec.rfind("mri:", 0) == 0;
-  settings.substeps = settings.spec == "pc" || p.changed("substeps") ? int(p.get_integer("substeps")) : mri ? 0 : 1;
-  settings.rtol = p.get_real("rtol");
-  settings.atol = p.get_real("atol");
-  const bool fluid_and_solid = scene.has_fluid() && scene.has_solid();
-  if (mri && !fluid_and_solid) throw InputError("the mri integrators need a scene with fluid and solid");
-  if (!mri && settings.substeps != 1 && !(settings.spec == "pc" && fluid_and_solid))
-    throw InputError("substeps (multi-rate) needs the pc integrator and a scene with fluid and solid");
-  if (scene.has(Term::density_summation) && settings.spec != "pc")
-    throw InputError("density = summation works with the pc integrator only");
+  // The step policy may set the scene's dt_b (barrier_dt = stable); the scene is fixed after it.
+  const IntegratorSettings settings = resolve_time_stepping(p, scene);
   auto integrator = make_integrator(settings);
 
   SphRhs<D> rhs(scene);
@@ -211,13 +197,15 @@ template <int D> int run_scene(const RunSetup& setup) {
     c["rhs_seconds"] = earlier["rhs_seconds"].get<double>() + rhs.seconds();
     c["rhs_calls"] = earlier["rhs_calls"].get<long>() + long(rhs.evaluations());
     c["neighbor_builds"] = earlier["neighbor_builds"].get<long>() + long(rhs.neighbor_builds());
+    c["implicit_solves"] = earlier.value("implicit_solves", 0L) + rhs.implicit_solves();
+    c["implicit_iterations"] = earlier.value("implicit_iterations", 0L) + rhs.implicit_iterations();
     return c;
   };
   auto write_checkpoint_now = [&](double t_now) {
     Checkpoint c;
     c.sequence = ++checkpoint_sequence;
     c.record = {{"case", scene.case_name}, {"parameters", p.to_json()}, {"time_s", t_now},
-                {"parameters_changed", p.changed_names()}, {"integrator", integrator->save()}, {"counters", counters()}};
+                {"integrator", integrator->save()}, {"counters", counters()}};
     c.state = y;
     c.frame_times = frames.times();
     c.probe_times = table.time;
@@ -299,6 +287,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["integrator"]["statistics"]["integrator_seconds"] = std::max(0.0, wall - totals["rhs_seconds"].get<double>());
   record["integrator"]["statistics"]["rhs_calls_total"] = totals["rhs_calls"];
   record["neighbor_list"] = {{"builds", totals["neighbor_builds"]}, {"pairs", rhs.neighbor_pairs()}};
+  if (rhs.has_implicit_part())  // the pc's backward-Euler solves of the barrier and their active-set iterations
+    record["implicit_barrier"] = {{"solves", totals["implicit_solves"]}, {"iterations", totals["implicit_iterations"]}};
   record["checkpoints"] = checkpoint_files(dir).size();
   record["particle_steps_per_second"] = wall > 0 ? double(scene.n_moving) * double(stats.steps) / wall : 0.0;
   if (!table.rows.empty()) {

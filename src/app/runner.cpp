@@ -69,10 +69,6 @@ int resume_command(const RunOptions& o) {
   setup.info = &find_case(saved.at("case").get<std::string>());
   setup.parameters = case_parameters(*setup.info);
   setup.parameters.set_from_json(saved.at("parameters"), "checkpoint");
-  // As set as they were in the run's first part: rules that tell a request from a case's default
-  // (an ERK or MRI run does not take the gate's pc sub-steps) decide as they did then.
-  if (saved.contains("parameters_changed"))
-    setup.parameters.set_changed(saved.at("parameters_changed").get<std::vector<std::string>>());
 
   static const std::set<std::string> may_change = {"t_end", "checkpoint_interval", "checkpoint_minutes", "checkpoint_keep"};
   auto sets = o.sets;

@@ -1,6 +1,7 @@
 #pragma once
 // The contract between physics and integrators: y' = f(t, y) over a flat state vector.
 // rhs/ implements it, integrators/ drive it; neither knows the other.
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
@@ -72,6 +73,25 @@ class OdeSystem {
   virtual ComponentRanges fast_components() const { return all_components(); }
   /// All of y, as one range.
   ComponentRanges all_components() const { return {{0, size()}}; }
+
+  /// An additive split f = f_E + f_I for implicit-explicit (ImEx) integrators: f_I carries a
+  /// stiff term, f_E everything else (and, with a multi-rate split, f_I is part of the slow
+  /// part). f_I changes velocities alone and its coefficients depend on positions alone, so a
+  /// stage z = a + gamma f_I(t, z) keeps the positions of a. Systems without one leave
+  /// has_implicit_part() false, and then f_E = f.
+  virtual bool has_implicit_part() const { return false; }
+  /// f_E = f - f_I, and f_slow - f_I; the step limits asked after them are those of f_E.
+  virtual void rhs_explicit(Real t, const Real* y, Real* ydot) { rhs(t, y, ydot); }
+  virtual void rhs_slow_explicit(Real t, const Real* y, Real* ydot) { rhs_slow(t, y, ydot); }
+  /// f_I(t, y) (zero on the components it does not change).
+  virtual void rhs_implicit(Real /*t*/, const Real* /*y*/, Real* ydot) { std::fill(ydot, ydot + size(), 0.0); }
+  /// The stage equation z = a + gamma f_I(t, z), solved in place: z holds a on entry. Throws
+  /// DivergenceError when the solve fails.
+  virtual void solve_implicit(Real /*t*/, Real /*gamma*/, Real* /*z*/) {}
+  /// For Newton-Krylov solvers: prepare_implicit_jacobian(t, y) takes the Jacobian J_I of f_I at
+  /// y, and implicit_jacobian_times(w, jw) then gives jw = J_I w, until the next prepare.
+  virtual void prepare_implicit_jacobian(Real /*t*/, const Real* /*y*/) {}
+  virtual void implicit_jacobian_times(const Real* /*w*/, Real* jw) { std::fill(jw, jw + size(), 0.0); }
 
   /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate on the components in `part`
   /// (the others of y_out are left as they are), where the system may apply a semi-implicit

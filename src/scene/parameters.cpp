@@ -49,28 +49,28 @@ Parameters::Entry& Parameters::declare(Entry e) {
 
 void Parameters::real(const std::string& name, double value, const std::string& unit,
                       const std::string& description, Check check) {
-  declare({name, description, unit, Type::real, check, {}, value, "", false});
+  declare({name, description, unit, Type::real, check, {}, value, ""});
 }
 void Parameters::real_or_auto(const std::string& name, std::optional<double> value,
-                              const std::string& unit, const std::string& description, Check check) {
-  declare({name, description, unit, Type::real_or_auto, check, {}, value.value_or(0.0),
-           value ? "" : "auto", false});
+                              const std::string& unit, const std::string& description, Check check,
+                              std::vector<std::string> words) {
+  declare({name, description, unit, Type::real_or_auto, check, std::move(words), value.value_or(0.0),
+           value ? "" : "auto"});
 }
 void Parameters::integer(const std::string& name, long value, const std::string& description,
                          Check check) {
-  declare({name, description, "", Type::integer, check, {}, double(value), "", false});
+  declare({name, description, "", Type::integer, check, {}, double(value), ""});
 }
 void Parameters::boolean(const std::string& name, bool value, const std::string& description) {
-  declare({name, description, "", Type::boolean, Check::any, {}, value ? 1.0 : 0.0, "", false});
+  declare({name, description, "", Type::boolean, Check::any, {}, value ? 1.0 : 0.0, ""});
 }
 void Parameters::text(const std::string& name, const std::string& value,
                       const std::string& description, std::vector<std::string> choices) {
-  declare({name, description, "", Type::text, Check::any, std::move(choices), 0.0, value, false});
+  declare({name, description, "", Type::text, Check::any, std::move(choices), 0.0, value});
 }
 
 void Parameters::set_default(const std::string& name, const std::string& value) {
   set(name, value, "default");
-  entries_[index_.at(name)].changed = false;
 }
 
 const Parameters::Entry& Parameters::entry(const std::string& name) const {
@@ -95,12 +95,17 @@ void Parameters::set(const std::string& name, const std::string& value, const st
   switch (e.type) {
     case Type::real:
     case Type::real_or_auto: {
-      if (e.type == Type::real_or_auto && value == "auto") {
-        e.text = "auto";
+      if (e.type == Type::real_or_auto &&
+          (value == "auto" || std::find(e.choices.begin(), e.choices.end(), value) != e.choices.end())) {
+        e.text = value;
         break;
       }
       auto v = parse_number(value);
-      if (!v) fail(e.type == Type::real ? "not a number" : "not a number or 'auto'");
+      if (!v) {
+        std::string words = "'auto'";
+        for (const auto& w : e.choices) words += ", '" + w + "'";
+        fail(e.type == Type::real ? "not a number" : "not a number or " + words);
+      }
       if (!passes(e.check, *v)) fail(std::string("must be ") + check_text(e.check));
       e.number = *v;
       e.text.clear();
@@ -128,7 +133,6 @@ void Parameters::set(const std::string& name, const std::string& value, const st
       e.text = value;
       break;
   }
-  e.changed = true;
 }
 
 void Parameters::set_from_json(const nlohmann::json& values, const std::string& source) {
@@ -139,22 +143,10 @@ void Parameters::set_from_json(const nlohmann::json& values, const std::string& 
   }
 }
 
-std::vector<std::string> Parameters::changed_names() const {
-  std::vector<std::string> names;
-  for (const auto& e : entries_)
-    if (e.changed) names.push_back(e.name);
-  return names;
-}
-void Parameters::set_changed(const std::vector<std::string>& names) {
-  for (auto& e : entries_) e.changed = false;
-  for (const auto& name : names)
-    if (auto it = index_.find(name); it != index_.end()) entries_[it->second].changed = true;
-}
-
 double Parameters::get_real(const std::string& name) const { return entry(name).number; }
 std::optional<double> Parameters::get_real_or_auto(const std::string& name) const {
   const Entry& e = entry(name);
-  if (e.text == "auto") return std::nullopt;
+  if (!e.text.empty()) return std::nullopt;
   return e.number;
 }
 long Parameters::get_integer(const std::string& name) const { return long(entry(name).number); }
@@ -164,7 +156,7 @@ const std::string& Parameters::get_text(const std::string& name) const { return 
 std::string Parameters::value_string(const Entry& e) const {
   switch (e.type) {
     case Type::real_or_auto:
-      if (e.text == "auto") return "auto";
+      if (!e.text.empty()) return e.text;
       [[fallthrough]];
     case Type::real: {
       // The shortest text that reads back as the same double: 0.2, not 0.20000000000000001.
@@ -183,7 +175,7 @@ nlohmann::json Parameters::to_json() const {
   for (const auto& e : entries_) {
     switch (e.type) {
       case Type::real_or_auto:
-        if (e.text == "auto") { j[e.name] = "auto"; break; }
+        if (!e.text.empty()) { j[e.name] = e.text; break; }
         [[fallthrough]];
       case Type::real: j[e.name] = e.number; break;
       case Type::integer: j[e.name] = long(e.number); break;

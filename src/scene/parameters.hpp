@@ -20,18 +20,19 @@ class Parameters {
     std::string name, description, unit;
     Type type;
     Check check = Check::any;
-    std::vector<std::string> choices;  // text: allowed values (empty = any)
-    // Current value: a number (real, integer, boolean) or text ("auto" for real_or_auto).
+    std::vector<std::string> choices;  // text: allowed values (empty = any); real_or_auto: its words
+    // Current value: a number (real, integer, boolean) or text ("auto" or a word for real_or_auto).
     double number = 0.0;
     std::string text;
-    bool changed = false;  // set by a case file or --set
   };
 
   void real(const std::string& name, double value, const std::string& unit,
             const std::string& description, Check check = Check::any);
-  /// "auto" or a number; an empty default (std::nullopt) declares the default "auto".
+  /// "auto" or a number; an empty default (std::nullopt) declares the default "auto". `words`
+  /// are further rules a value may name instead of a number (get_word tells which).
   void real_or_auto(const std::string& name, std::optional<double> value, const std::string& unit,
-                    const std::string& description, Check check = Check::positive);
+                    const std::string& description, Check check = Check::positive,
+                    std::vector<std::string> words = {});
   void integer(const std::string& name, long value, const std::string& description,
                Check check = Check::positive);
   void boolean(const std::string& name, bool value, const std::string& description);
@@ -51,11 +52,8 @@ class Parameters {
   long get_integer(const std::string& name) const;
   bool get_bool(const std::string& name) const;
   const std::string& get_text(const std::string& name) const;
-  bool changed(const std::string& name) const { return entry(name).changed; }
-  /// The parameters set by a case file or --set, and back: a resumed run, whose parameters all
-  /// come from its checkpoint, marks as set only those its first part had set.
-  std::vector<std::string> changed_names() const;
-  void set_changed(const std::vector<std::string>& names);
+  /// A real_or_auto parameter's word ("auto" or one of its words), or "" when it is a number.
+  const std::string& get_word(const std::string& name) const { return entry(name).text; }
 
   const std::vector<Entry>& entries() const { return entries_; }
   nlohmann::json to_json() const;

@@ -78,7 +78,11 @@ class BadInput(unittest.TestCase):
         mri = ["--integrator", "mri:ARKODE_MRI_GARK_ERK33a"]
         self.assert_input_error(run("run", "elastic-gate", "--integrator", "mri:NOPE", *self.out()),
                                 "unknown MRI coupling", "NOPE", "ARKODE_MRI_GARK_ERK33a")
-        self.assert_input_error(run("run", "elastic-gate", *mri, "--set", "dt=auto", *self.out()), "fixed slow step")
+        self.assert_input_error(run("run", "elastic-gate", *mri, "--set", "dt=auto", "--set", "barrier_dt=stable", *self.out()),
+                                "fixed slow step")
+        # The paper's dt_b is beyond an explicit slow step of MRIStep: refused, naming the way out.
+        self.assert_input_error(run("run", "elastic-gate", *mri, "--set", "dt=1.5e-5", *self.out()),
+                                "takes the barrier force explicitly", "barrier_dt=stable")
         self.assert_input_error(run("run", "dam-break", *mri, "--set", "dt=1e-4", *self.out()), "mri", "fluid and solid")
 
     def test_summation_needs_pc(self):

@@ -162,12 +162,13 @@ class KillAndResume(RunFolders):
                     self.assertNotEqual(record(out)["steps"], 0)
 
     def test_multi_rate_runs_of_the_gate_resume_bit_identical(self):
-        # The gate's case default substeps=2 is the pc's; an MRI or ERK run does not take it, and
-        # its resumed part must not either (a resumed run's parameters all read as set).
+        # The default (the multi-rate pc, the barrier implicit), and the explicit schemes at the
+        # barrier's stable rule, whose dt_b the resumed part must derive as the first part did.
         sets = ["--set", "dx=0.0025", "--set", "dx_solid=0.00125", "--set", "frame_interval=0.001",
                 "--set", "checkpoint_interval=0.002", *QUIET, "--threads", "1"]
-        for integrator in ["mri:ARKODE_MRI_GARK_ERK33a --set dt=1.5e-5 --set substep_cfl=0.9",
-                           "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3 --set dt=5e-6"]:
+        for integrator in ["pc",
+                           "mri:ARKODE_MRI_GARK_ERK33a --set dt=1.5e-5 --set substep_cfl=0.9 --set barrier_dt=stable",
+                           "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3 --set dt=5e-6 --set barrier_dt=stable"]:
             with self.subTest(integrator=integrator):
                 reference, out = self.whole_and_resumed("elastic-gate", integrator, sets, 0.004, 0.002)
                 self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))

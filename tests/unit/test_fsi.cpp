@@ -256,3 +256,107 @@ TEST_CASE("multi-rate split: slow + fast parts add up to the whole right-hand si
   fresh.rhs_fast(0.0, moved.data(), fresh_rates.data());
   CHECK(again == fresh_rates);
 }
+
+TEST_CASE("ImEx split: f_E is f without the barrier, and f_E + f_I = f", "[fsi][imex]") {
+  // Catches: the barrier left in f_E (counted twice), f_I with a wrong sign or factor, its
+  // reaction on the solid missing.
+  const Scene<2> with = fluid_beside_solid(23, true, false), without = fluid_beside_solid(23, false, false);
+  SphRhs<2> a(with), b(without);
+  REQUIRE(a.has_implicit_part());
+  REQUIRE_FALSE(b.has_implicit_part());
+  const std::size_t n = a.size();
+  std::vector<Real> y(n), whole(n), explicit_part(n), implicit_part(n), no_barrier(n);
+  a.initial_state(y.data());
+  a.rhs(0.0, y.data(), whole.data());
+  a.rhs_explicit(0.0, y.data(), explicit_part.data());
+  a.rhs_implicit(0.0, y.data(), implicit_part.data());
+  b.rhs(0.0, y.data(), no_barrier.data());
+  CHECK(explicit_part == no_barrier);  // the barrier's terms add (signed) zeros at 1/dt_b = 0
+  const auto& L = a.layout();
+  double worst = 0.0, scale = 0.0, barrier = 0.0;
+  for (std::size_t k = L.velocity_offset(); k < L.density_offset(); ++k) {  // the accelerations
+    worst = std::max(worst, std::abs(explicit_part[k] + implicit_part[k] - whole[k]));
+    scale = std::max(scale, std::abs(whole[k]));
+    barrier = std::max(barrier, std::abs(implicit_part[k]));
+  }
+  CHECK(barrier > 1e-3 * scale);  // the barrier acts in this state ...
+  CHECK(worst <= 1e-12 * scale);  // ... and f_I is exactly the barrier's share of f
+  // f_I changes velocities alone.
+  for (std::size_t k = 0; k < L.velocity_offset(); ++k) CHECK(implicit_part[k] == 0.0);
+  for (std::size_t k = L.density_offset(); k < n; ++k) CHECK(implicit_part[k] == 0.0);
+  // The full rhs after f_E is the same bits as before it (1/dt_b restored).
+  std::vector<Real> again(n);
+  a.rhs(0.0, y.data(), again.data());
+  CHECK(again == whole);
+}
+
+TEST_CASE("the implicit barrier solve is backward Euler: z = a + gamma f_I(z), momentum kept", "[fsi][imex]") {
+  // Catches: a pair update with the wrong sign, mass ratio or factor (1 + m_a/m_b), sweeps
+  // stopped before convergence, the reaction on the solid dropped.
+  const Scene<2> s = fluid_beside_solid(29, true, false);
+  SphRhs<2> rhs(s);
+  const std::size_t n = rhs.size();
+  const auto& L = rhs.layout();
+  std::vector<Real> a(n), z(n), fz(n);
+  rhs.initial_state(a.data());
+  auto momentum = [&](const std::vector<Real>& y) {
+    Vec<2> m = Vec<2>::Zero();
+    for (Index i = 0; i < s.n_moving; ++i) m += s.particles.mass[i] * L.velocity(y.data(), i);
+    return m;
+  };
+  const double dt_b = s.solid_options.barrier_step;
+  for (double gamma : {1e-3 * dt_b, dt_b, 30.0 * dt_b, 1e4 * dt_b}) {
+    INFO("gamma / dt_b = " << gamma / dt_b);
+    z = a;
+    rhs.solve_implicit(0.0, gamma, z.data());
+    rhs.rhs_implicit(0.0, z.data(), fz.data());
+    double residual = 0.0, change = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      residual = std::max(residual, std::abs(z[k] - a[k] - gamma * fz[k]));
+      change = std::max(change, std::abs(z[k] - a[k]));
+      if (k >= L.velocity_offset() && k < L.density_offset()) scale = std::max(scale, std::abs(a[k]));
+    }
+    CHECK(change > 0.0);
+    // Round-off of the approach, amplified by the stiffness gamma k_p (1 + m_a/m_b) <= G gamma / dt_b.
+    CHECK(residual <= 1e-14 * scale * (1.0 + barrier_gain(s) * gamma / dt_b));
+    CHECK((momentum(z) - momentum(a)).norm() <= 1e-13 * s.particles.mass[0] * double(s.n_moving));
+    // Positions, densities and stresses are those of a.
+    for (std::size_t k = 0; k < L.velocity_offset(); ++k) CHECK(z[k] == a[k]);
+    for (std::size_t k = L.density_offset(); k < n; ++k) CHECK(z[k] == a[k]);
+  }
+  // At a step far beyond dt_b the approach is nearly stopped: no pair approaches faster than
+  // gamma k_p (1 + m_a/m_b) >> 1 allows, so the barrier's f_I(z) stays bounded as gamma grows.
+  z = a;
+  rhs.solve_implicit(0.0, 1e6 * dt_b, z.data());
+  rhs.rhs_implicit(0.0, z.data(), fz.data());
+  double worst_rate = 0.0;
+  for (std::size_t k = L.velocity_offset(); k < L.density_offset(); ++k) worst_rate = std::max(worst_rate, std::abs(fz[k]));
+  CHECK(worst_rate * 1e6 * dt_b < 1.0);  // velocity changes of at most ~1 m/s, the scale of a
+}
+
+TEST_CASE("the implicit barrier holds clamped particles and leaves separating pairs alone", "[fsi][imex]") {
+  Scene<2> s = fluid_beside_solid(31, true, false);
+  for (auto& v : s.particles.velocity) v = Vec<2>(-0.2, 0.0);  // everything moves away from the solid's face
+  for (Index i = s.solid_begin; i < s.n_moving; ++i) s.particles.velocity[i].setZero();
+  {
+    SphRhs<2> rhs(s);
+    std::vector<Real> a(rhs.size());
+    rhs.initial_state(a.data());
+    std::vector<Real> z = a;
+    rhs.solve_implicit(0.0, 10.0 * s.solid_options.barrier_step, z.data());
+    CHECK(z == a);  // no pair approaches: nothing changes
+  }
+  // Now the water approaches a solid that is held (clamped) whole: the fluid stops, the solid stays.
+  for (Index i = 0; i < s.solid_begin; ++i) s.particles.velocity[i] = Vec<2>(0.3, 0.0);
+  s.clamp_begin = s.solid_begin;
+  SphRhs<2> rhs(s);
+  std::vector<Real> a(rhs.size());
+  rhs.initial_state(a.data());
+  std::vector<Real> z = a;
+  rhs.solve_implicit(0.0, 1e3 * s.solid_options.barrier_step, z.data());
+  const auto& L = rhs.layout();
+  for (Index i = s.solid_begin; i < s.n_moving; ++i) CHECK(L.velocity(z.data(), i).isZero());
+  double slowed = 0.0;
+  for (Index i = 0; i < s.solid_begin; ++i) slowed = std::max(slowed, 0.3 - L.velocity(z.data(), i)[0]);
+  CHECK(slowed > 0.29);  // the face's neighbours nearly stopped (an approach rate of ~1e-3 of 0.3 m/s left)
+}

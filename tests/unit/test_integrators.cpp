@@ -293,3 +293,89 @@ TEST_CASE("threaded vector operations: as the serial ones compute them, whatever
     SUNContext_Free(&context);
   }
 }
+
+namespace {
+
+/// A damped oscillator x'' = -w^2 x - lambda x', the damping stiff: f_E = (v, -w^2 x), f_I =
+/// (0, -lambda v), as the barrier force is a stiff damping of velocities alone.
+struct StiffDamping final : OdeSystem {
+  double w = 2.0, lambda = 20.0;
+  std::size_t size() const override { return 2; }
+  void rhs(Real, const Real* y, Real* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -w * w * y[0] - lambda * y[1];
+  }
+  bool has_implicit_part() const override { return true; }
+  void rhs_explicit(Real, const Real* y, Real* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -w * w * y[0];
+  }
+  void rhs_implicit(Real, const Real* y, Real* ydot) override {
+    ydot[0] = 0.0;
+    ydot[1] = -lambda * y[1];
+  }
+  void solve_implicit(Real, Real gamma, Real* z) override { z[1] /= 1.0 + gamma * lambda; }
+  void implicit_jacobian_times(const Real* v, Real* jv) override {
+    jv[0] = 0.0;
+    jv[1] = -lambda * v[1];
+  }
+  Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
+  void component_scales(Real* s) const override { s[0] = 1.0, s[1] = w; }
+  /// x(t) from x(0) = 1, v(0) = 0 (overdamped: two real roots).
+  std::pair<double, double> exact(double t) const {
+    const double d = std::sqrt(lambda * lambda - 4.0 * w * w), r1 = 0.5 * (-lambda + d), r2 = 0.5 * (-lambda - d);
+    const double c1 = r2 / (r2 - r1), c2 = -r1 / (r2 - r1);
+    return {c1 * std::exp(r1 * t) + c2 * std::exp(r2 * t), c1 * r1 * std::exp(r1 * t) + c2 * r2 * std::exp(r2 * t)};
+  }
+};
+
+double stiff_error(IntegratorSettings s, double dt, double lambda, double t_end = 1.0) {
+  StiffDamping ode;
+  ode.lambda = lambda;
+  s.fixed_step = dt;
+  auto integrator = make_integrator(s);
+  std::vector<Real> y = {1.0, 0.0};
+  integrator->initialize(ode, 0.0, y.data());
+  integrator->advance_to(t_end);
+  const auto [x, v] = ode.exact(t_end);
+  return std::hypot(y[0] - x, (y[1] - v) / ode.w);
+}
+
+}  // namespace
+
+TEST_CASE("ImEx: ARKStep's additive pairs and the ImEx pc reach their orders", "[integrator][imex]") {
+  // Catches: the pair's halves swapped or mismatched, f_I left out of the stages, a wrong
+  // Jacobian (Newton would not converge at these steps), the pc's midpoint without f_I.
+  IntegratorSettings ark;
+  ark.rtol = ark.atol = 1e-10;  // the Newton iterations' tolerance at fixed steps
+  for (const auto& [name, order] : std::vector<std::pair<std::string, double>>{{"ark:ark324", 3.0}, {"ark:ark436", 4.0}}) {
+    INFO(name);
+    ark.spec = name;
+    const double e1 = stiff_error(ark, 0.02, 20.0), e2 = stiff_error(ark, 0.01, 20.0);
+    CHECK(std::log2(e1 / e2) > order - 0.5);
+  }
+  IntegratorSettings pc;
+  pc.implicit = true;
+  const double e1 = stiff_error(pc, 0.02, 20.0), e2 = stiff_error(pc, 0.01, 20.0);
+  CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.25));
+}
+
+TEST_CASE("ImEx: stable where the explicit form of the stiff part is not", "[integrator][imex]") {
+  // lambda dt = 100: an explicit step multiplies the velocity by about 1 - 100 each step.
+  IntegratorSettings pc;
+  CHECK_FALSE(stiff_error(pc, 0.1, 1000.0, 2.0) < 1.0);  // the explicit pc blows up
+  pc.implicit = true;
+  CHECK(stiff_error(pc, 0.1, 1000.0, 2.0) < 0.05);
+  IntegratorSettings ark;
+  ark.spec = "ark:ARKODE_ARK324L2SA_ERK_4_2_3+ARKODE_ARK324L2SA_DIRK_4_2_3";  // the same pair by its tables
+  CHECK(stiff_error(ark, 0.1, 1000.0, 2.0) < 0.05);
+}
+
+TEST_CASE("ImEx: a name that is not an additive pair is an input error naming it", "[integrator][imex]") {
+  for (const char* bad : {"ark:ark999", "ark:ARKODE_ARK324L2SA_ERK_4_2_3+ARKODE_ARK436L2SA_DIRK_6_3_4",
+                          "ark:ARKODE_ARK324L2SA_ERK_4_2_3", "ark:ARKODE_BOGACKI_SHAMPINE_4_2_3+ARKODE_SDIRK_2_1_2"}) {
+    IntegratorSettings s;
+    s.spec = bad;
+    CHECK_THROWS_WITH(make_integrator(s), Catch::Contains(std::string(bad).substr(4)) && Catch::Contains("not an additive pair"));
+  }
+}

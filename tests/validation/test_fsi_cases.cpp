@@ -115,7 +115,8 @@ TEST_CASE("elastic gate at CI size tracks the early experimental points with no 
 }
 
 // ARKode's MRIStep: the fluid at dt = 1.5e-5 s (the default's 5e-6 s times 3), the gate's fast
-// steps at CFL 0.9.
+// steps at CFL 0.9, the barrier explicit at its stable rule (dt_b from that step).
 TEST_CASE("elastic gate at CI size with MRIStep at three times the fluid step: the same early points", "[validation][fsi]") {
-  check_ci_gate({{"integrator", "mri:ARKODE_MRI_GARK_ERK33a"}, {"dt", "1.5e-5"}, {"substep_cfl", "0.9"}}, "elastic-gate-ci-mri");
+  check_ci_gate({{"integrator", "mri:ARKODE_MRI_GARK_ERK33a"}, {"dt", "1.5e-5"}, {"substep_cfl", "0.9"}, {"barrier_dt", "stable"}},
+                "elastic-gate-ci-mri");
 }

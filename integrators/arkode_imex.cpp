@@ -1,0 +1,196 @@
+#include "integrators/arkode_imex.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_butcher_dirk.h>
+#include <arkode/arkode_butcher_erk.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "integrators/arkode_errors.hpp"
+#include "integrators/threaded_nvector.hpp"
+
+namespace sphfsi {
+
+const std::vector<ArkodeImex::Pair>& ArkodeImex::pairs() {
+  // The additive Runge-Kutta pairs of SUNDIALS 6.4 (Kennedy & Carpenter 2003, 2019).
+  static const std::vector<Pair> list = {
+      {"ark324", "ARKODE_ARK324L2SA_ERK_4_2_3", "ARKODE_ARK324L2SA_DIRK_4_2_3"},
+      {"ark436", "ARKODE_ARK436L2SA_ERK_6_3_4", "ARKODE_ARK436L2SA_DIRK_6_3_4"},
+      {"ark437", "ARKODE_ARK437L2SA_ERK_7_3_4", "ARKODE_ARK437L2SA_DIRK_7_3_4"},
+      {"ark548", "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_ARK548L2SA_DIRK_8_4_5"},
+      {"ark548b", "ARKODE_ARK548L2SAb_ERK_8_4_5", "ARKODE_ARK548L2SAb_DIRK_8_4_5"}};
+  return list;
+}
+
+struct ArkodeImex::Impl : ArkodeErrors {
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  N_Vector atol = nullptr;
+  SUNLinearSolver linear = nullptr;
+  void* mem = nullptr;
+  OdeSystem* system = nullptr;
+
+  static Impl& of(void* data) { return *static_cast<Impl*>(data); }
+  static int explicit_rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
+    Impl& m = of(data);
+    return m.call([&] { m.system->rhs_explicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  static int implicit_rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
+    Impl& m = of(data);
+    return m.call([&] { m.system->rhs_implicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
+  static int jacobian_setup(realtype t, N_Vector y, N_Vector, void* data) {
+    Impl& m = *static_cast<Impl*>(data);
+    return m.call([&] { m.system->prepare_implicit_jacobian(t, N_VGetArrayPointer(y)); });
+  }
+  static int jacobian_times(N_Vector v, N_Vector jv, realtype, N_Vector, N_Vector, void* data, N_Vector) {
+    Impl& m = *static_cast<Impl*>(data);
+    return m.call([&] { m.system->implicit_jacobian_times(N_VGetArrayPointer(v), N_VGetArrayPointer(jv)); });
+  }
+  static int stability(N_Vector y, realtype t, realtype* hstab, void* data) {
+    *hstab = of(data).system->max_stable_step(t, N_VGetArrayPointer(y));
+    return 0;
+  }
+  ~Impl() {
+    if (mem) ARKStepFree(&mem);
+    if (linear) SUNLinSolFree(linear);
+    if (atol) N_VDestroy(atol);
+    if (y) N_VDestroy(y);
+    if (context) SUNContext_Free(&context);
+  }
+};
+
+ArkodeImex::ArkodeImex(const std::string& pair_name, const IntegratorSettings& settings) : settings_(settings) {
+  const auto plus = pair_name.find('+');
+  const std::string first = pair_name.substr(0, plus), second = plus == std::string::npos ? "" : pair_name.substr(plus + 1);
+  for (const Pair& p : pairs())
+    if (plus == std::string::npos ? p.short_name == pair_name : p.explicit_table == first && p.implicit_table == second) {
+      short_name_ = p.short_name;
+      explicit_table_ = p.explicit_table;
+      implicit_table_ = p.implicit_table;
+    }
+  if (short_name_.empty()) {
+    std::ostringstream msg;
+    msg << "'" << pair_name << "' is not an additive pair of ARKode (ark:SHORT or ark:ERK_TABLE+DIRK_TABLE of one pair:";
+    for (const Pair& p : pairs()) msg << ' ' << p.short_name << " = " << p.explicit_table << '+' << p.implicit_table << ';';
+    msg << ')';
+    throw InputError(msg.str());
+  }
+  ARKodeButcherTable table = ARKodeButcherTable_LoadERKByName(explicit_table_.c_str());
+  order_ = table->q;
+  ARKodeButcherTable_Free(table);
+}
+
+ArkodeImex::~ArkodeImex() { delete impl_; }
+
+std::string ArkodeImex::notes() const {
+  return "ImEx: " + explicit_table_ + " on f_E, " + implicit_table_ + " on f_I (Newton, SPGMR on f_I's Jacobian-times-vector)";
+}
+
+void ArkodeImex::initialize(OdeSystem& system, double t0, Real* y) {
+  delete impl_;
+  impl_ = new Impl;
+  Impl& m = *impl_;
+  m.system = &system;
+  t_ = t0;
+  const auto n = sunindextype(system.size());
+  if (SUNContext_Create(nullptr, &m.context) != 0) throw std::runtime_error("SUNContext_Create failed");
+  m.y = N_VMake_Serial(n, y, m.context);  // wraps the caller's buffer, no copy
+  use_threaded_operations(m.y);            // before ARKStepCreate clones it
+  m.mem = ARKStepCreate(&Impl::explicit_rhs, &Impl::implicit_rhs, t0, m.y, m.context);
+  if (!m.mem) throw std::runtime_error("ARKStepCreate failed");
+  m.check(ARKStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "SetErrHandlerFn");
+  m.check(ARKStepSetUserData(m.mem, &m), "SetUserData");
+  m.check(ARKStepSetTableName(m.mem, implicit_table_.c_str(), explicit_table_.c_str()), "SetTableName");
+  m.check(ARKStepSetMaxNumSteps(m.mem, 1000000000L), "SetMaxNumSteps");
+  // The Newton iteration's convergence test weighs each component by the tolerances, also at
+  // fixed steps.
+  m.atol = N_VNew_Serial(n, m.context);
+  use_threaded_operations(m.atol);
+  system.component_scales(N_VGetArrayPointer(m.atol));
+  N_VScale(settings_.atol, m.atol, m.atol);
+  m.check(ARKStepSVtolerances(m.mem, settings_.rtol, m.atol), "SVtolerances");
+  // f_I is piecewise linear in the velocities: its Jacobian is exact for a fixed set of
+  // approaching pairs, so GMRES without a preconditioner and a few Newton iterations suffice.
+  m.linear = SUNLinSol_SPGMR(m.y, SUN_PREC_NONE, 30, m.context);
+  if (!m.linear) throw std::runtime_error("SUNLinSol_SPGMR failed");
+  m.check(ARKStepSetLinearSolver(m.mem, m.linear, nullptr), "SetLinearSolver");
+  m.check(ARKStepSetJacTimes(m.mem, &Impl::jacobian_setup, &Impl::jacobian_times), "SetJacTimes");
+  if (settings_.fixed_step > 0.0) {
+    m.check(ARKStepSetFixedStep(m.mem, settings_.fixed_step), "SetFixedStep");
+  } else {
+    m.check(ARKStepSetStabilityFn(m.mem, &Impl::stability, &m), "SetStabilityFn");
+    // As for ERK: the stability function already applies the scene's CFL number.
+    m.check(ARKStepSetCFLFraction(m.mem, std::nextafter(1.0, 0.0)), "SetCFLFraction");
+    std::vector<Real> ydot(system.size());
+    system.rhs_explicit(t0, y, ydot.data());
+    m.check(ARKStepSetInitStep(m.mem, 0.5 * system.max_stable_step(t0, y)), "SetInitStep");
+  }
+}
+
+bool ArkodeImex::advance_to(double t_out, const StopRequest& stop) {
+  Impl& m = *impl_;
+  m.check(ARKStepSetStopTime(m.mem, t_out), "SetStopTime");
+  while (t_ < t_out) {
+    realtype t_reached = t_;
+    const int flag = ARKStepEvolve(m.mem, t_out, m.y, &t_reached, ARK_ONE_STEP);
+    if (flag < 0) {
+      long steps = 0;
+      ARKStepGetNumSteps(m.mem, &steps);
+      realtype t_cur = t_reached;
+      ARKStepGetCurrentTime(m.mem, &t_cur);
+      std::ostringstream msg;
+      msg << m.what_failed() << " (" << name() << " step " << resumed_stats_.steps + steps + 1 << ", t = " << t_cur << " s)";
+      throw DivergenceError(msg.str());
+    }
+    t_ = flag == ARK_TSTOP_RETURN ? t_out : t_reached;
+    if (t_ < t_out && stop && stop()) return false;
+  }
+  return true;
+}
+
+IntegratorState ArkodeImex::save() const {
+  IntegratorState s{{"t", t_}};
+  realtype h = 0.0;
+  if (impl_ && impl_->mem) ARKStepGetCurrentStep(impl_->mem, &h);
+  s["next_step"] = h;
+  save_stats(stats(), s);
+  return s;
+}
+
+void ArkodeImex::restore(OdeSystem& system, const IntegratorState& s, Real* y) {
+  initialize(system, s.at("t"), y);
+  resumed_stats_ = restore_stats(s);
+  if (settings_.fixed_step <= 0.0 && s.at("next_step") > 0.0)
+    impl_->check(ARKStepSetInitStep(impl_->mem, s.at("next_step")), "SetInitStep");
+}
+
+IntegratorStats ArkodeImex::stats() const {
+  IntegratorStats s = resumed_stats_;
+  if (!impl_ || !impl_->mem) return s;
+  void* mem = impl_->mem;
+  long steps = 0, attempts = 0, error_failures = 0, stability = 0, accuracy = 0, fe = 0, fi = 0;
+  ARKStepGetNumSteps(mem, &steps);
+  ARKStepGetNumStepAttempts(mem, &attempts);
+  ARKStepGetNumErrTestFails(mem, &error_failures);
+  ARKStepGetNumExpSteps(mem, &stability);
+  ARKStepGetNumAccSteps(mem, &accuracy);
+  ARKStepGetNumRhsEvals(mem, &fe, &fi);
+  realtype h = 0.0;
+  ARKStepGetLastStep(mem, &h);
+  s.steps += steps;
+  s.attempts += attempts;
+  s.error_failures += error_failures;
+  s.stability_limited += stability;
+  s.accuracy_limited += accuracy;
+  s.rhs_evaluations += fe;  // of f_E, the whole sweep; f_I's evaluations cost its few pairs
+  s.last_step = h;
+  return s;
+}
+
+}  // namespace sphfsi

@@ -1,0 +1,110 @@
+#include "rhs/implicit_barrier.hpp"
+
+#include <Eigen/SparseCholesky>
+
+namespace sphfsi {
+
+template <int D> struct ImplicitBarrier<D>::Workspace {
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> a, rhs, solution;
+  std::vector<Eigen::Triplet<Real, Index>> triplets;
+  Eigen::SparseMatrix<Real, Eigen::ColMajor, Index> matrix;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Real, Eigen::ColMajor, Index>> solver;
+
+  void add_block(Index row, Index col, const Mat<D>& block) {
+    for (int c = 0; c < D; ++c)
+      for (int r = 0; r < D; ++r) matrix.coeffRef(D * row + r, D * col + c) += block(r, c);
+  }
+};
+
+template <int D> ImplicitBarrier<D>::ImplicitBarrier() : work_(std::make_unique<Workspace>()) {}
+template <int D> ImplicitBarrier<D>::~ImplicitBarrier() = default;
+template <int D> ImplicitBarrier<D>::ImplicitBarrier(ImplicitBarrier&&) noexcept = default;
+template <int D> ImplicitBarrier<D>& ImplicitBarrier<D>::operator=(ImplicitBarrier&&) noexcept = default;
+
+template <int D> void ImplicitBarrier<D>::number_unknowns() {
+  slot_.clear();
+  for (const Pair& p : pairs_) {
+    slot_.push_back(p.fluid);
+    if (p.mass_ratio != 0.0) slot_.push_back(p.solid);
+  }
+  std::sort(slot_.begin(), slot_.end());
+  slot_.erase(std::unique(slot_.begin(), slot_.end()), slot_.end());
+  auto unknown = [&](Index i) { return Index(std::lower_bound(slot_.begin(), slot_.end(), i) - slot_.begin()); };
+  for (Pair& p : pairs_) {
+    p.unknown_fluid = unknown(p.fluid);
+    p.unknown_solid = p.mass_ratio != 0.0 ? unknown(p.solid) : -1;
+  }
+}
+
+template <int D> int ImplicitBarrier<D>::solve(const StateLayout<D>& L, Real gamma, Real* z, int max_iterations) {
+  if (pairs_.empty() || gamma == 0.0) return 0;
+  number_unknowns();
+  Workspace& w = *work_;
+  const Index n = Index(slot_.size());
+  w.a.resize(D * n);
+  w.rhs.resize(D * n);
+  for (Index k = 0; k < n; ++k) w.a.template segment<D>(D * k) = L.velocity(z, slot_[k]);
+  // The matrix's pattern holds every pair's blocks, so that it is analysed once; an iteration
+  // writes its values (zero for the pairs not taken as approaching) and factorises.
+  w.triplets.clear();
+  for (Index k = 0; k < D * n; ++k) w.triplets.emplace_back(k, k, 0.0);
+  for (const Pair& p : pairs_)
+    for (Index r : {p.unknown_fluid, p.unknown_solid})
+      for (Index c : {p.unknown_fluid, p.unknown_solid})
+        if (r >= 0 && c >= 0)
+          for (int dr = 0; dr < D; ++dr)
+            for (int dc = 0; dc < D; ++dc) w.triplets.emplace_back(D * r + dr, D * c + dc, 0.0);
+  w.matrix.resize(D * n, D * n);
+  w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
+  w.solver.analyzePattern(w.matrix);
+  active_.assign(pairs_.size(), 0);
+  for (std::size_t q = 0; q < pairs_.size(); ++q) active_[q] = approach(L, z, pairs_[q]) < 0.0;
+  for (int iteration = 1; iteration <= max_iterations; ++iteration) {
+    // The minimiser's condition for the active pairs: M (z - a) + gamma sum_p m_a k_p (J_p z) J_p^T = 0,
+    // J_p z = (z_a - z_b) . n_b.
+    std::fill(w.matrix.valuePtr(), w.matrix.valuePtr() + w.matrix.nonZeros(), 0.0);
+    for (Index k = 0; k < n; ++k) {
+      const Real m = mass_[slot_[k]];
+      for (int d = 0; d < D; ++d) w.matrix.coeffRef(D * k + d, D * k + d) = m;
+      w.rhs.template segment<D>(D * k) = m * w.a.template segment<D>(D * k);
+    }
+    for (std::size_t q = 0; q < pairs_.size(); ++q) {
+      if (!active_[q]) continue;
+      const Pair& p = pairs_[q];
+      const Index ia = p.unknown_fluid, ib = p.unknown_solid;
+      const Real c = gamma * mass_[p.fluid] * p.rate;
+      const Mat<D> block = c * p.normal * p.normal.transpose();
+      w.add_block(ia, ia, block);
+      if (ib >= 0) {
+        w.add_block(ib, ib, block);
+        w.add_block(ia, ib, -block);
+        w.add_block(ib, ia, -block);
+      } else {  // a held solid particle: its velocity is a constant of the pair's term
+        w.rhs.template segment<D>(D * ia) += c * L.velocity(z, p.solid).dot(p.normal) * p.normal;
+      }
+    }
+    w.solver.factorize(w.matrix);
+    if (w.solver.info() != Eigen::Success) break;
+    w.solution = w.solver.solve(w.rhs);
+    for (Index k = 0; k < n; ++k) L.velocity(z, slot_[k]) = w.solution.template segment<D>(D * k);
+    // A pair whose approach is zero to round-off can flip from one iteration to the next: after
+    // a few iterations a pair changes only by more than round-off of the velocities.
+    const Real margin = iteration > 10 ? 1e-12 * w.a.cwiseAbs().maxCoeff() : 0.0;
+    bool changed = false;
+    for (std::size_t q = 0; q < pairs_.size(); ++q) {
+      const Real u = approach(L, z, pairs_[q]);
+      const char now = active_[q] ? u < margin : u < -margin;
+      changed = changed || now != active_[q];
+      active_[q] = now;
+    }
+    if (!changed) return iteration;
+  }
+  throw DivergenceError("the implicit barrier's velocity update found no consistent set of approaching pairs in " +
+                        std::to_string(max_iterations) + " iterations over " + std::to_string(pairs_.size()) +
+                        " interface pairs");
+}
+
+template class ImplicitBarrier<2>;
+template class ImplicitBarrier<3>;
+
+}  // namespace sphfsi
