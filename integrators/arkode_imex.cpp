@@ -121,6 +121,10 @@ void ArkodeImex::initialize(OdeSystem& system, double t0, Real* y) {
   if (!m.linear) throw std::runtime_error("SUNLinSol_SPGMR failed");
   m.check(ARKStepSetLinearSolver(m.mem, m.linear, nullptr), "SetLinearSolver");
   m.check(ARKStepSetJacTimes(m.mem, &Impl::jacobian_setup, &Impl::jacobian_times), "SetJacTimes");
+  // f_I is only piecewise linear (a pair acts while it approaches): Newton's iterations may
+  // change which pairs act, so a fresh Jacobian each step and more iterations than the default 3.
+  m.check(ARKStepSetLSetupFrequency(m.mem, 1), "SetLSetupFrequency");
+  m.check(ARKStepSetMaxNonlinIters(m.mem, 10), "SetMaxNonlinIters");
   if (settings_.fixed_step > 0.0) {
     m.check(ARKStepSetFixedStep(m.mem, settings_.fixed_step), "SetFixedStep");
   } else {

@@ -270,6 +270,10 @@ void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
     if (!m.linear) throw std::runtime_error("SUNLinSol_SPGMR failed");
     m.check(MRIStepSetLinearSolver(m.mem, m.linear, nullptr), "MRIStepSetLinearSolver");
     m.check(MRIStepSetJacTimes(m.mem, &Impl::jacobian_setup, &Impl::jacobian_times), "MRIStepSetJacTimes");
+    // f_I is only piecewise linear (a pair acts while it approaches): Newton's iterations may
+    // change which pairs act, so a fresh Jacobian each step and more iterations than the default 3.
+    m.check(MRIStepSetLSetupFrequency(m.mem, 1), "MRIStepSetLSetupFrequency");
+    m.check(MRIStepSetMaxNonlinIters(m.mem, 10), "MRIStepSetMaxNonlinIters");
   }
   MRIStepCoupling coupling = MRIStepCoupling_LoadTableByName(coupling_.c_str());
   const int set = MRIStepSetCoupling(m.mem, coupling);  // MRIStep keeps a copy

@@ -3,6 +3,7 @@
 // y = (positions, velocities, densities). The scene's list of terms decides which passes exist;
 // each pass is one fused neighbour sweep (pair_loop.hpp).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -190,10 +191,14 @@ template <int D> class SphRhs final : public OdeSystem {
 
   /// The slow part's limit: the fluid's sound speed in place of the solid's waves.
   Real max_slow_step(Real, const Real* y) override {
-    return max_step(y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed(), limits_);
+    return counted(max_step(y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed(), limits_, &bound_));
   }
 
-  Real max_stable_step(Real, const Real* y) override { return max_step(y, signal_speed(), limits_); }
+  Real max_stable_step(Real, const Real* y) override { return counted(max_step(y, signal_speed(), limits_, &bound_)); }
+  /// How often each limit set the step asked for (max_stable_step and max_slow_step: once per
+  /// step of a CFL-limited pc run, once per step attempt of an adaptive ARKode run), by
+  /// StepLimits::Bound.
+  const std::array<long, 3>& step_bounds() const { return step_bounds_; }
   /// The solid's sub-step, at its own CFL number (the fluid's forces are held over it).
   Real max_fast_step(Real, const Real* y) override { return max_step(y, signal_speed(), substep_limits_); }
 
@@ -307,14 +312,19 @@ template <int D> class SphRhs final : public OdeSystem {
                      scene_.particles.mass.data(), layout_.solid_begin, scene_.clamp_begin, barrier_inv_step_);
   }
 
+  Real counted(Real step) {
+    ++step_bounds_[std::size_t(bound_)];
+    return step;
+  }
+
   /// The explicit limits (METHOD §5a) for waves of speed c, from the rates of the last evaluation.
-  Real max_step(const Real* y, Real c, const StepLimits& limits) const {
+  Real max_step(const Real* y, Real c, const StepLimits& limits, StepLimits::Bound* bound = nullptr) const {
     Real v_max = 0.0;
     const Index M = layout_.n_moving;
 #pragma omp parallel for schedule(static) reduction(max : v_max) if (worth_a_team(std::size_t(D * M)))
     for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
     const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
-    return limits.max_step(min_smoothing_length_, c, v_max, a_max_, nu);
+    return limits.max_step(min_smoothing_length_, c, v_max, a_max_, nu, bound);
   }
 
   template <class Kernel> void choose_smoothing() {
@@ -547,6 +557,8 @@ template <int D> class SphRhs final : public OdeSystem {
   std::unique_ptr<PairPass<D>> solid_internal_pass_, solid_coupling_pass_;  // see rhs_fast()
   std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_, correction_pass_;
   Real a_max_ = 0.0;
+  StepLimits::Bound bound_ = StepLimits::Bound::sound_speed;  // of the last step asked for
+  std::array<long, 3> step_bounds_{};
   Real barrier_inv_step_ = 0.0;  // 1 / dt_b, read by the barrier's terms; 0 while f_E is evaluated
   std::vector<Index> interface_;  // the interface particles, sorted
   ImplicitBarrier<D> barrier_;

@@ -13,10 +13,16 @@ struct StepLimits {
   Real force = 0.25;   // C_f:   dt <= C_f sqrt(h / |a|max)
   Real viscous = 0.125;// C_nu:  dt <= C_nu h^2 / nu
 
-  Real max_step(Real h, Real sound_speed, Real v_max, Real a_max, Real kinematic_viscosity) const {
+  /// Which limit sets the step.
+  enum class Bound { sound_speed, force, viscous };
+
+  Real max_step(Real h, Real sound_speed, Real v_max, Real a_max, Real kinematic_viscosity, Bound* bound = nullptr) const {
     Real dt = cfl * h / (sound_speed + v_max);
-    if (a_max > 0.0) dt = std::min(dt, force * std::sqrt(h / a_max));
-    if (kinematic_viscosity > 0.0) dt = std::min(dt, viscous * h * h / kinematic_viscosity);
+    Bound b = Bound::sound_speed;
+    if (a_max > 0.0 && force * std::sqrt(h / a_max) < dt) dt = force * std::sqrt(h / a_max), b = Bound::force;
+    if (kinematic_viscosity > 0.0 && viscous * h * h / kinematic_viscosity < dt)
+      dt = viscous * h * h / kinematic_viscosity, b = Bound::viscous;
+    if (bound) *bound = b;
     return dt;
   }
 };

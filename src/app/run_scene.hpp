@@ -197,6 +197,10 @@ template <int D> int run_scene(const RunSetup& setup) {
     c["rhs_seconds"] = earlier["rhs_seconds"].get<double>() + rhs.seconds();
     c["rhs_calls"] = earlier["rhs_calls"].get<long>() + long(rhs.evaluations());
     c["neighbor_builds"] = earlier["neighbor_builds"].get<long>() + long(rhs.neighbor_builds());
+    const char* bounds[] = {"sound_speed", "force", "viscous"};
+    for (std::size_t k = 0; k < 3; ++k)
+      c["step_limited_by"][bounds[k]] = (earlier.contains("step_limited_by") ? earlier["step_limited_by"].value(bounds[k], 0L) : 0L) +
+                                        rhs.step_bounds()[k];
     c["implicit_solves"] = earlier.value("implicit_solves", 0L) + rhs.implicit_solves();
     c["implicit_iterations"] = earlier.value("implicit_iterations", 0L) + rhs.implicit_iterations();
     return c;
@@ -287,6 +291,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["integrator"]["statistics"]["integrator_seconds"] = std::max(0.0, wall - totals["rhs_seconds"].get<double>());
   record["integrator"]["statistics"]["rhs_calls_total"] = totals["rhs_calls"];
   record["neighbor_list"] = {{"builds", totals["neighbor_builds"]}, {"pairs", rhs.neighbor_pairs()}};
+  // Which of METHOD §5a's limits set the steps a CFL-limited or adaptive run asked for.
+  record["integrator"]["statistics"]["step_limited_by"] = totals["step_limited_by"];
   if (rhs.has_implicit_part())  // the pc's backward-Euler solves of the barrier and their active-set iterations
     record["implicit_barrier"] = {{"solves", totals["implicit_solves"]}, {"iterations", totals["implicit_iterations"]}};
   record["checkpoints"] = checkpoint_files(dir).size();

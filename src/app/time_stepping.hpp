@@ -49,6 +49,7 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
   settings.substeps = multirate ? int(substeps) : 1;
   if (scene.has(Term::density_summation) && !pc) throw InputError("density = summation works with the pc integrator only");
 
+  make_integrator(settings);  // an unknown name or a setting it cannot take: its own message first
   if (scene.has(Term::barrier_force)) {
     SolidOptions& o = scene.solid_options;
     // The first step: the fixed one, or the CFL step at rest of the waves it is limited by

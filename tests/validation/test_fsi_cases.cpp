@@ -89,19 +89,15 @@ TEST_CASE("a fluid block thrown at an elastic wall stays out of it", "[validatio
 
 namespace {
 
-// The CI-sized gate: fluid 2.5 mm, solid 1.25 mm (4 across), to t = 0.085 s: the experiment's
-// first three samples (0, 0.044, 0.084 s). Tolerances: a quarter of the experiment's displacement
-// at 0.084 s in RMSE (34 mm in x, 9.6 mm in y), i.e. 8 mm and 2.5 mm; measured 2.8 and 0.7 mm
-// with the default multi-rate pc, 2.9 and 0.3 mm with MRIStep (docs/validation.md,
-// docs/performance.md). A gate that does not move scores 21 and 5.6 mm.
-void check_ci_gate(std::vector<std::pair<std::string, std::string>> integrator_sets, const std::string& tag) {
-  std::vector<std::pair<std::string, std::string>> sets = {
-      {"dx", "0.0025"}, {"dx_solid", "0.00125"}, {"dx_fluid_far", "0.0025"}, {"t_end", "0.085"}, {"frame_interval", "0.085"}};
-  sets.insert(sets.end(), integrator_sets.begin(), integrator_sets.end());
+// Two CI-sized gates, the gate 1.25 mm (4 across), the experiment's samples scored up to t_end.
+// Tolerances: a quarter of the experiment's displacement at 0.084 s in RMSE (34 mm in x, 9.6 mm
+// in y), i.e. 8 mm and 2.5 mm. A gate that does not move scores 21 and 5.6 mm to 0.085 s.
+void check_ci_gate(std::vector<std::pair<std::string, std::string>> sets, const std::string& tag, int points) {
+  sets.insert(sets.end(), {{"dx_solid", "0.00125"}, {"dx_fluid_far", "0.0025"}});
   const auto r = run_case("elastic-gate", sets, tag, 1);
   REQUIRE(r["status"] == "completed");
   const auto& res = r["results"];
-  CHECK(res["tip_ux_rmse_points"].get<int>() == 3);
+  CHECK(res["tip_ux_rmse_points"].get<int>() == points);
   CHECK(res["tip_ux_rmse"].get<double>() < 0.008);
   CHECK(res["tip_uy_rmse"].get<double>() < 0.0025);
   CHECK(res["penetrations_max"].get<double>() == 0.0);
@@ -109,14 +105,21 @@ void check_ci_gate(std::vector<std::pair<std::string, std::string>> integrator_s
 
 }  // namespace
 
-// The case's default: the multi-rate pc, fluid dt = 5e-6 s, the gate sub-cycled twice.
-TEST_CASE("elastic gate at CI size tracks the early experimental points with no penetration", "[validation][fsi]") {
-  check_ci_gate({}, "elastic-gate-ci");
+// The case's default: the paper's dt_b (3.75e-6 s here), taken implicitly by the multi-rate pc
+// (fluid dt = 5e-6 s, the gate sub-cycled twice), the fluid near the gate at the gate's spacing
+// (1.25 mm) and 2.5 mm farther, past the experiment's peak (0.16 s): five samples. Measured
+// 1.32 and 0.95 mm (docs/validation.md); barrier_dt=stable scores 5.3 and 3.7 mm here, and the
+// paper's dt_b with the fluid at 2.5 mm near the gate (fluid-to-gate mass ratio 3.6 instead of
+// 0.9) 15 and 5 mm: this test catches the barrier's dt_b or its implicit update going wrong.
+TEST_CASE("elastic gate at CI size tracks the experiment past its peak with no penetration", "[validation][fsi]") {
+  check_ci_gate({{"dx", "0.00125"}, {"t_end", "0.17"}, {"frame_interval", "0.085"}}, "elastic-gate-ci", 5);
 }
 
-// ARKode's MRIStep: the fluid at dt = 1.5e-5 s (the default's 5e-6 s times 3), the gate's fast
-// steps at CFL 0.9, the barrier explicit at its stable rule (dt_b from that step).
+// ARKode's MRIStep: the fluid 2.5 mm, at dt = 1.5e-5 s (the default's 5e-6 s times 3), the gate's
+// fast steps at CFL 0.9, the barrier explicit at its stable rule (dt_b from that step), to 0.085 s
+// (three samples); measured 2.9 and 0.3 mm.
 TEST_CASE("elastic gate at CI size with MRIStep at three times the fluid step: the same early points", "[validation][fsi]") {
-  check_ci_gate({{"integrator", "mri:ARKODE_MRI_GARK_ERK33a"}, {"dt", "1.5e-5"}, {"substep_cfl", "0.9"}, {"barrier_dt", "stable"}},
-                "elastic-gate-ci-mri");
+  check_ci_gate({{"dx", "0.0025"}, {"t_end", "0.085"}, {"frame_interval", "0.085"}, {"integrator", "mri:ARKODE_MRI_GARK_ERK33a"},
+                 {"dt", "1.5e-5"}, {"substep_cfl", "0.9"}, {"barrier_dt", "stable"}},
+                "elastic-gate-ci-mri", 3);
 }
