@@ -45,6 +45,9 @@ INTEGRATORS = [
     ("ark436", "erk:ARKODE_ARK436L2SA_ERK_6_3_4", 4, 6),
     ("dp5", "erk:ARKODE_DORMAND_PRINCE_7_4_5", 5, 6),
     ("verner6", "erk:ARKODE_VERNER_8_5_6", 6, 8),
+    # ARKStep's ImEx pair: the barrier force (where a scene has one) in its DIRK half, the rest
+    # explicit; without a barrier its ERK half alone does the work.
+    ("ark324", "ark:ark324", 3, 4),
 ]
 # Multi-rate integrators for fluid-solid cases, the solid with as many fast steps as its limit needs:
 # the sub-cycled pc, and ARKode's MRIStep (third order, its fast steps stable to a larger CFL number,

@@ -13,7 +13,7 @@ import tempfile
 import unittest
 
 SPHFSI = None
-INTEGRATORS = ["pc", "heun-euler", "bs3", "ark436", "dp5", "verner6"]
+INTEGRATORS = ["pc", "heun-euler", "bs3", "ark436", "dp5", "verner6", "ark324"]
 
 
 def study(*args):
