@@ -33,14 +33,17 @@ void PredictorCorrector::slow_rate(double t, const Real* y, Real* rate) {
 }
 void PredictorCorrector::predict(double dt) {
   system_->increment(y_, 0.5 * dt, rate_.data(), half_.data(), everything_);
-  if (implicit_) system_->solve_implicit(t_ + 0.5 * dt, 0.5 * dt, half_.data());
+  if (implicit_) {
+    // z = a + g f_I(z): f_I at the solution is (z - a) / g, without evaluating it again.
+    const double g = 0.5 * dt;
+    implicit_rate_ = half_;
+    system_->solve_implicit(t_ + g, g, half_.data());
+    for_each_component(everything_, [&](std::size_t k) { implicit_rate_[k] = (half_[k] - implicit_rate_[k]) / g; });
+  }
   system_->finish_stage(t_ + 0.5 * dt, half_.data());
 }
-void PredictorCorrector::add_implicit_rate(double t, const Real* y, Real* rate) {
-  if (!implicit_) return;
-  implicit_rate_.resize(system_->size());
-  system_->rhs_implicit(t, y, implicit_rate_.data());
-  for_each_component(everything_, [&](std::size_t k) { rate[k] += implicit_rate_[k]; });
+void PredictorCorrector::add_implicit_rate(Real* rate) {
+  if (implicit_) for_each_component(everything_, [&](std::size_t k) { rate[k] += implicit_rate_[k]; });
 }
 
 void PredictorCorrector::evaluate_start() {
@@ -61,7 +64,7 @@ void PredictorCorrector::multirate_step(double dt, int m) {
   // Predictor: the whole system's rate at y_n; then the slow rate at the midpoint, held.
   predict(dt);
   slow_rate(t_ + 0.5 * dt, half_.data(), slow_.data());
-  add_implicit_rate(t_ + 0.5 * dt, half_.data(), slow_.data());
+  add_implicit_rate(slow_.data());
   // Corrector: m predictor-corrector sub-steps of z' = slow + f_fast(z) from y_n, in place, on
   // the fast part's components. The first sub-step reuses f_fast(y_n); increment() reads the
   // fast part's last evaluation, which is of the sub-step's own starting state.
@@ -89,7 +92,7 @@ void PredictorCorrector::multirate_step(double dt, int m) {
 void PredictorCorrector::step(double dt) {
   predict(dt);
   whole_rate(t_ + 0.5 * dt, half_.data(), rate_.data());
-  add_implicit_rate(t_ + 0.5 * dt, half_.data(), rate_.data());
+  add_implicit_rate(rate_.data());
   system_->increment(y_, dt, rate_.data(), y_, everything_);
   system_->finish_stage(t_ + dt, y_);
   stats_.rhs_evaluations += 2;

@@ -54,10 +54,11 @@ class PredictorCorrector final : public Integrator {
   // The whole rate and the slow part's: f or f_E (ImEx).
   void whole_rate(double t, const Real* y, Real* rate);
   void slow_rate(double t, const Real* y, Real* rate);
-  /// half_ = y_ + dt/2 rate_, its implicit part solved (ImEx), its recomputed fields.
+  /// half_ = y_ + dt/2 rate_, its implicit part solved (ImEx; f_I there kept in implicit_rate_),
+  /// its recomputed fields.
   void predict(double dt);
-  /// rate += f_I(t, y) (ImEx).
-  void add_implicit_rate(double t, const Real* y, Real* rate);
+  /// rate += f_I at the predicted midpoint (ImEx).
+  void add_implicit_rate(Real* rate);
 
   double fixed_step_;
   int substeps_;

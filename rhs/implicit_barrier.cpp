@@ -10,9 +10,13 @@ template <int D> struct ImplicitBarrier<D>::Workspace {
   Eigen::SparseMatrix<Real, Eigen::ColMajor, Index> matrix;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<Real, Eigen::ColMajor, Index>> solver;
 
-  void add_block(Index row, Index col, const Mat<D>& block) {
-    for (int c = 0; c < D; ++c)
-      for (int r = 0; r < D; ++r) matrix.coeffRef(D * row + r, D * col + c) += block(r, c);
+  std::vector<Index> diagonal, blocks;  // offsets into the matrix's values
+  std::vector<std::pair<Index, Index>> last_pairs;  // (solid, fluid) of the last solve's pairs
+  std::vector<char> last_active;                    // which acted at its solution
+
+  /// The offset of entry (row, col) among the matrix's values (it must be in the pattern).
+  Index offset(Index row, Index col) {
+    return Index(&matrix.coeffRef(row, col) - matrix.valuePtr());
   }
 };
 
@@ -57,31 +61,52 @@ template <int D> int ImplicitBarrier<D>::solve(const StateLayout<D>& L, Real gam
   w.matrix.resize(D * n, D * n);
   w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
   w.solver.analyzePattern(w.matrix);
+  // Where each unknown's diagonal and each pair's four blocks sit among the matrix's values.
+  w.diagonal.resize(std::size_t(D * n));
+  for (Index k = 0; k < D * n; ++k) w.diagonal[std::size_t(k)] = w.offset(k, k);
+  w.blocks.assign(pairs_.size() * 4 * D * D, -1);
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    const Pair& p = pairs_[q];
+    const Index ends[4][2] = {{p.unknown_fluid, p.unknown_fluid}, {p.unknown_solid, p.unknown_solid},
+                              {p.unknown_fluid, p.unknown_solid}, {p.unknown_solid, p.unknown_fluid}};
+    for (int e = 0; e < 4; ++e)
+      if (ends[e][0] >= 0 && ends[e][1] >= 0)
+        for (int c = 0; c < D; ++c)
+          for (int r = 0; r < D; ++r)
+            w.blocks[((q * 4 + std::size_t(e)) * D + std::size_t(c)) * D + std::size_t(r)] = w.offset(D * ends[e][0] + r, D * ends[e][1] + c);
+  }
+  // The first guess: the pairs that acted at the last solve's solution, where they were there;
+  // the others by their approach at a.
   active_.assign(pairs_.size(), 0);
-  for (std::size_t q = 0; q < pairs_.size(); ++q) active_[q] = approach(L, z, pairs_[q]) < 0.0;
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    const std::pair<Index, Index> key(pairs_[q].solid, pairs_[q].fluid);
+    const auto it = std::lower_bound(w.last_pairs.begin(), w.last_pairs.end(), key);
+    active_[q] = it != w.last_pairs.end() && *it == key ? w.last_active[std::size_t(it - w.last_pairs.begin())]
+                                                        : approach(L, z, pairs_[q]) < 0.0;
+  }
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
     // The minimiser's condition for the active pairs: M (z - a) + gamma sum_p m_a k_p (J_p z) J_p^T = 0,
     // J_p z = (z_a - z_b) . n_b.
-    std::fill(w.matrix.valuePtr(), w.matrix.valuePtr() + w.matrix.nonZeros(), 0.0);
+    Real* value = w.matrix.valuePtr();
+    std::fill(value, value + w.matrix.nonZeros(), 0.0);
     for (Index k = 0; k < n; ++k) {
       const Real m = mass_[slot_[k]];
-      for (int d = 0; d < D; ++d) w.matrix.coeffRef(D * k + d, D * k + d) = m;
+      for (int d = 0; d < D; ++d) value[w.diagonal[std::size_t(D * k + d)]] = m;
       w.rhs.template segment<D>(D * k) = m * w.a.template segment<D>(D * k);
     }
     for (std::size_t q = 0; q < pairs_.size(); ++q) {
       if (!active_[q]) continue;
       const Pair& p = pairs_[q];
-      const Index ia = p.unknown_fluid, ib = p.unknown_solid;
       const Real c = gamma * mass_[p.fluid] * p.rate;
       const Mat<D> block = c * p.normal * p.normal.transpose();
-      w.add_block(ia, ia, block);
-      if (ib >= 0) {
-        w.add_block(ib, ib, block);
-        w.add_block(ia, ib, -block);
-        w.add_block(ib, ia, -block);
-      } else {  // a held solid particle: its velocity is a constant of the pair's term
-        w.rhs.template segment<D>(D * ia) += c * L.velocity(z, p.solid).dot(p.normal) * p.normal;
+      // The blocks (a, a) and (b, b) add the pair's block, (a, b) and (b, a) subtract it.
+      for (int e = 0; e < 4; ++e) {
+        const Index* at = &w.blocks[(q * 4 + std::size_t(e)) * D * D];
+        if (at[0] < 0) continue;
+        for (int k = 0; k < D * D; ++k) value[at[k]] += (e < 2 ? 1.0 : -1.0) * block(k % D, k / D);
       }
+      if (p.unknown_solid < 0)  // a held solid particle: its velocity is a constant of the pair's term
+        w.rhs.template segment<D>(D * p.unknown_fluid) += c * L.velocity(z, p.solid).dot(p.normal) * p.normal;
     }
     w.solver.factorize(w.matrix);
     if (w.solver.info() != Eigen::Success) break;
@@ -97,7 +122,12 @@ template <int D> int ImplicitBarrier<D>::solve(const StateLayout<D>& L, Real gam
       changed = changed || now != active_[q];
       active_[q] = now;
     }
-    if (!changed) return iteration;
+    if (!changed) {
+      w.last_pairs.clear();
+      for (const Pair& p : pairs_) w.last_pairs.emplace_back(p.solid, p.fluid);  // sorted, as collect() lists them
+      w.last_active = active_;
+      return iteration;
+    }
   }
   throw DivergenceError("the implicit barrier's velocity update found no consistent set of approaching pairs in " +
                         std::to_string(max_iterations) + " iterations over " + std::to_string(pairs_.size()) +
