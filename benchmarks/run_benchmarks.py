@@ -82,19 +82,20 @@ BENCHMARKS = {
     ],
     "gate-sphinxsys": [
         ("pc", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=1", "dt=3e-6"]),
-        ("pc-multirate", "elastic-gate", GATE_SPHINXSYS + FULL_GATE),  # the default: dt 5e-6, 2 sub-steps
+        ("pc-multirate", "elastic-gate", GATE_SPHINXSYS + FULL_GATE),  # the default: dt 5e-6, its sub-steps from the gate's limit
         # The fluid's CFL step (c0 = 23.4 m/s) and as many gate sub-steps as its limit needs.
         ("pc-multirate-cfl", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + ["substeps=0", "dt=auto"]),
-        ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + bs3_at(0.7)),
+        # The explicit schemes take the barrier explicitly, at its stable rule (dt_b from the step).
+        ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + bs3_at(0.7) + ["barrier_dt=stable"]),
         # MRIStep, the fluid at twice its pc CFL step (3.9e-5 s lost a gate particle at 0.29 s), the
         # gate's fast steps at CFL 0.9 (docs/performance.md, thirteenth round).
-        ("mri", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + MRI + ["dt=2.6e-5"]),
+        ("mri", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + MRI + ["dt=2.6e-5", "barrier_dt=stable"]),
     ],
     "gate-paper": [
         ("pc", "elastic-gate", FULL_GATE + ["substeps=1", "dt=3e-6"]),
         ("pc-multirate", "elastic-gate", FULL_GATE),
-        ("bs3", "elastic-gate", FULL_GATE + bs3_at(0.7)),
-        ("mri", "elastic-gate", FULL_GATE + MRI + ["dt=1.5e-5"]),  # three times the default's fluid step
+        ("bs3", "elastic-gate", FULL_GATE + bs3_at(0.7) + ["barrier_dt=stable"]),
+        ("mri", "elastic-gate", FULL_GATE + MRI + ["dt=1.5e-5", "barrier_dt=stable"]),  # three times the default's fluid step
     ],
 }
 

@@ -5,13 +5,13 @@
 #include <arkode/arkode_butcher_erk.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "integrators/arkode_errors.hpp"
+#include "integrators/arkode_newton_krylov.hpp"
 #include "integrators/threaded_nvector.hpp"
 
 namespace sphfsi {
@@ -43,14 +43,6 @@ struct ArkodeImex::Impl : ArkodeErrors {
   static int implicit_rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
     Impl& m = of(data);
     return m.call([&] { m.system->rhs_implicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
-  }
-  static int jacobian_setup(realtype t, N_Vector y, N_Vector, void* data) {
-    Impl& m = *static_cast<Impl*>(data);
-    return m.call([&] { m.system->prepare_implicit_jacobian(t, N_VGetArrayPointer(y)); });
-  }
-  static int jacobian_times(N_Vector v, N_Vector jv, realtype, N_Vector, N_Vector, void* data, N_Vector) {
-    Impl& m = *static_cast<Impl*>(data);
-    return m.call([&] { m.system->implicit_jacobian_times(N_VGetArrayPointer(v), N_VGetArrayPointer(jv)); });
   }
   static int stability(N_Vector y, realtype t, realtype* hstab, void* data) {
     *hstab = of(data).system->max_stable_step(t, N_VGetArrayPointer(y));
@@ -108,23 +100,9 @@ void ArkodeImex::initialize(OdeSystem& system, double t0, Real* y) {
   m.check(ARKStepSetUserData(m.mem, &m), "SetUserData");
   m.check(ARKStepSetTableName(m.mem, implicit_table_.c_str(), explicit_table_.c_str()), "SetTableName");
   m.check(ARKStepSetMaxNumSteps(m.mem, 1000000000L), "SetMaxNumSteps");
-  // The Newton iteration's convergence test weighs each component by the tolerances, also at
-  // fixed steps.
-  m.atol = N_VNew_Serial(n, m.context);
-  use_threaded_operations(m.atol);
-  system.component_scales(N_VGetArrayPointer(m.atol));
-  N_VScale(settings_.atol, m.atol, m.atol);
-  m.check(ARKStepSVtolerances(m.mem, settings_.rtol, m.atol), "SVtolerances");
-  // f_I is piecewise linear in the velocities: its Jacobian is exact for a fixed set of
-  // approaching pairs, so GMRES without a preconditioner and a few Newton iterations suffice.
-  m.linear = SUNLinSol_SPGMR(m.y, SUN_PREC_NONE, 30, m.context);
-  if (!m.linear) throw std::runtime_error("SUNLinSol_SPGMR failed");
-  m.check(ARKStepSetLinearSolver(m.mem, m.linear, nullptr), "SetLinearSolver");
-  m.check(ARKStepSetJacTimes(m.mem, &Impl::jacobian_setup, &Impl::jacobian_times), "SetJacTimes");
-  // f_I is only piecewise linear (a pair acts while it approaches): Newton's iterations may
-  // change which pairs act, so a fresh Jacobian each step and more iterations than the default 3.
-  m.check(ARKStepSetLSetupFrequency(m.mem, 1), "SetLSetupFrequency");
-  m.check(ARKStepSetMaxNonlinIters(m.mem, 10), "SetMaxNonlinIters");
+  attach_newton_krylov(m, {&ARKStepSVtolerances, &ARKStepSetLinearSolver, &ARKStepSetJacTimes, &ARKStepSetLSetupFrequency,
+                           &ARKStepSetMaxNonlinIters},
+                       settings_);
   if (settings_.fixed_step > 0.0) {
     m.check(ARKStepSetFixedStep(m.mem, settings_.fixed_step), "SetFixedStep");
   } else {

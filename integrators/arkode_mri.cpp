@@ -4,13 +4,13 @@
 #include <arkode/arkode_mristep.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "integrators/arkode_errors.hpp"
+#include "integrators/arkode_newton_krylov.hpp"
 #include "integrators/threaded_nvector.hpp"
 
 namespace sphfsi {
@@ -100,14 +100,6 @@ struct ArkodeMri::Impl : ArkodeErrors {
   static int slow_implicit_rhs(realtype t, N_Vector y, N_Vector ydot, void* data) {
     Impl& m = *static_cast<Impl*>(data);
     return m.call([&] { m.system->rhs_implicit(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
-  }
-  static int jacobian_setup(realtype t, N_Vector y, N_Vector, void* data) {
-    Impl& m = *static_cast<Impl*>(data);
-    return m.call([&] { m.system->prepare_implicit_jacobian(t, N_VGetArrayPointer(y)); });
-  }
-  static int jacobian_times(N_Vector v, N_Vector jv, realtype, N_Vector, N_Vector, void* data, N_Vector) {
-    Impl& m = *static_cast<Impl*>(data);
-    return m.call([&] { m.system->implicit_jacobian_times(N_VGetArrayPointer(v), N_VGetArrayPointer(jv)); });
   }
   /// The fast part's rate on all of y: it writes its own components; on the others it is zero
   /// by definition (MRIStep asks for it at the start of each slow step).
@@ -260,21 +252,10 @@ void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
   if (!m.mem) throw std::runtime_error("MRIStepCreate failed");
   m.check(MRIStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "MRIStepSetErrHandlerFn");
   m.check(MRIStepSetUserData(m.mem, &m), "MRIStepSetUserData");
-  if (imex_) {  // as ArkodeImex: Newton with SPGMR on f_I's Jacobian-times-vector
-    m.atol = N_VNew_Serial(n, m.context);
-    use_threaded_operations(m.atol);
-    system.component_scales(N_VGetArrayPointer(m.atol));
-    N_VScale(settings_.atol, m.atol, m.atol);
-    m.check(MRIStepSVtolerances(m.mem, settings_.rtol, m.atol), "MRIStepSVtolerances");
-    m.linear = SUNLinSol_SPGMR(m.y, SUN_PREC_NONE, 30, m.context);
-    if (!m.linear) throw std::runtime_error("SUNLinSol_SPGMR failed");
-    m.check(MRIStepSetLinearSolver(m.mem, m.linear, nullptr), "MRIStepSetLinearSolver");
-    m.check(MRIStepSetJacTimes(m.mem, &Impl::jacobian_setup, &Impl::jacobian_times), "MRIStepSetJacTimes");
-    // f_I is only piecewise linear (a pair acts while it approaches): Newton's iterations may
-    // change which pairs act, so a fresh Jacobian each step and more iterations than the default 3.
-    m.check(MRIStepSetLSetupFrequency(m.mem, 1), "MRIStepSetLSetupFrequency");
-    m.check(MRIStepSetMaxNonlinIters(m.mem, 10), "MRIStepSetMaxNonlinIters");
-  }
+  if (imex_)
+    attach_newton_krylov(m, {&MRIStepSVtolerances, &MRIStepSetLinearSolver, &MRIStepSetJacTimes, &MRIStepSetLSetupFrequency,
+                             &MRIStepSetMaxNonlinIters},
+                         settings_);
   MRIStepCoupling coupling = MRIStepCoupling_LoadTableByName(coupling_.c_str());
   const int set = MRIStepSetCoupling(m.mem, coupling);  // MRIStep keeps a copy
   MRIStepCoupling_Free(coupling);

@@ -123,3 +123,21 @@ TEST_CASE("elastic gate at CI size with MRIStep at three times the fluid step: t
                  {"dt", "1.5e-5"}, {"substep_cfl", "0.9"}, {"barrier_dt", "stable"}},
                 "elastic-gate-ci-mri", 3);
 }
+
+// MRIStep's ImEx coupling at the paper's dt_b (3.75e-6 s here), which no explicit coupling can
+// take at this slow step: a few milliseconds run, the barrier implicit in the slow stages.
+// Catches: the implicit part left out of the slow stages (the run would then be the explicit
+// coupling's, refused), a wrong Jacobian-times-vector (Newton fails, exit 3).
+TEST_CASE("elastic gate with MRIStep's ImEx coupling takes the paper's barrier at three times the fluid step",
+          "[validation][fsi][imex]") {
+  const auto r = run_case("elastic-gate",
+                          {{"dx", "0.0025"}, {"dx_solid", "0.00125"}, {"dx_fluid_far", "0.0025"}, {"t_end", "0.003"},
+                           {"frame_interval", "0.003"}, {"integrator", "mri:ARKODE_IMEX_MRI_GARK3b"}, {"dt", "1.5e-5"},
+                           {"substep_cfl", "0.9"}},
+                          "elastic-gate-mri-imex", 1);
+  REQUIRE(r["status"] == "completed");
+  CHECK(r["barrier_step_s"].get<double>() == Approx(3.75e-6));
+  CHECK_THAT(r["integrator"]["notes"].get<std::string>(), Catch::Contains("ImEx"));
+  CHECK(r["results"]["penetrations_max"].get<double>() == 0.0);
+  CHECK(r["results"]["tip_ux_max"].get<double>() > 0.0);
+}
