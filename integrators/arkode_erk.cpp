@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "integrators/arkode_errors.hpp"
+#include "integrators/arkode_stepping.hpp"
 #include "integrators/threaded_nvector.hpp"
 
 namespace sphfsi {
@@ -153,27 +154,8 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
 }
 
 bool ArkodeErk::advance_to(double t_out, const StopRequest& stop) {
-  Impl& m = *impl_;
-  m.check(ERKStepSetStopTime(m.mem, t_out), "SetStopTime");
-  // One step per call, so a stop request is seen between steps; with the stop time set ARKode
-  // lands on t_out exactly, as in its normal mode.
-  while (t_ < t_out) {
-    realtype t_reached = t_;
-    const int flag = ERKStepEvolve(m.mem, t_out, m.y, &t_reached, ARK_ONE_STEP);
-    if (flag < 0) {
-      long steps = 0;
-      ERKStepGetNumSteps(m.mem, &steps);
-      realtype t_cur = t_reached;
-      ERKStepGetCurrentTime(m.mem, &t_cur);
-      std::ostringstream msg;
-      msg << m.what_failed() << " (" << name() << " step " << resumed_stats_.steps + steps + 1
-          << ", t = " << t_cur << " s)";
-      throw DivergenceError(msg.str());
-    }
-    t_ = flag == ARK_TSTOP_RETURN ? t_out : t_reached;
-    if (t_ < t_out && stop && stop()) return false;
-  }
-  return true;
+  const SteppingApi api{&ERKStepSetStopTime, &ERKStepEvolve, &ERKStepGetNumSteps, &ERKStepGetCurrentTime};
+  return advance_stepper(impl_->mem, api, *impl_, impl_->y, t_, t_out, stop, name(), resumed_stats_.steps);
 }
 
 IntegratorState ArkodeErk::save() const {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "integrators/arkode_errors.hpp"
+#include "integrators/arkode_stepping.hpp"
 #include "integrators/arkode_newton_krylov.hpp"
 #include "integrators/threaded_nvector.hpp"
 
@@ -116,24 +117,8 @@ void ArkodeImex::initialize(OdeSystem& system, double t0, Real* y) {
 }
 
 bool ArkodeImex::advance_to(double t_out, const StopRequest& stop) {
-  Impl& m = *impl_;
-  m.check(ARKStepSetStopTime(m.mem, t_out), "SetStopTime");
-  while (t_ < t_out) {
-    realtype t_reached = t_;
-    const int flag = ARKStepEvolve(m.mem, t_out, m.y, &t_reached, ARK_ONE_STEP);
-    if (flag < 0) {
-      long steps = 0;
-      ARKStepGetNumSteps(m.mem, &steps);
-      realtype t_cur = t_reached;
-      ARKStepGetCurrentTime(m.mem, &t_cur);
-      std::ostringstream msg;
-      msg << m.what_failed() << " (" << name() << " step " << resumed_stats_.steps + steps + 1 << ", t = " << t_cur << " s)";
-      throw DivergenceError(msg.str());
-    }
-    t_ = flag == ARK_TSTOP_RETURN ? t_out : t_reached;
-    if (t_ < t_out && stop && stop()) return false;
-  }
-  return true;
+  const SteppingApi api{&ARKStepSetStopTime, &ARKStepEvolve, &ARKStepGetNumSteps, &ARKStepGetCurrentTime};
+  return advance_stepper(impl_->mem, api, *impl_, impl_->y, t_, t_out, stop, name(), resumed_stats_.steps);
 }
 
 IntegratorState ArkodeImex::save() const {
