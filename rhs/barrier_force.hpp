@@ -24,6 +24,9 @@ Vec<D> barrier_acceleration(const Vec<D>& v_ab, const Vec<D>& n_b, Real distance
   return (-approach * inv_dt / 3.0) * ((1.0 - 0.25 * R) / (0.25 * R)) * n_b;
 }
 
+/// One pair's weight in Eq. 37, (1/3)(1 - R/4)/(R/4): the approach it removes per dt_b.
+inline Real barrier_weight(Real R) { return (1.0 - 0.25 * R) / (0.25 * R) / 3.0; }
+
 /// The barrier's one-step gain in the scene's initial configuration: in a step dt an approaching
 /// pair's normal velocity loses (dt / dt_b) G of itself, where G sums (1/3)(1 - R/4)/(R/4) over
 /// the fluid particle's interface neighbours, plus the same weighted by m_fluid / m_solid over the
@@ -60,7 +63,7 @@ template <int D> Real barrier_gain(const Scene<D>& s) {
       const Real h = 0.5 * (s.smoothing_length_of(a) + s.smoothing_length_of(b));
       const Real R = (P.position[a] - P.position[b]).norm() / h;
       if (!(R > 0.0 && R < 2.0)) continue;
-      const Real g = (1.0 - 0.25 * R) / (0.25 * R) / 3.0;
+      const Real g = barrier_weight(R);
       sum += g;
       solid_sum[b] += P.mass[a] / P.mass[b] * g;
     }

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "rhs/barrier_force.hpp"
 #include "src/core/types.hpp"
 #include "src/core/state_layout.hpp"
 #include "src/neighbors/neighbor_list.hpp"
@@ -47,11 +48,10 @@ template <int D> class ImplicitBarrier {
         const Index a = *it;
         const Real R = (r[a] - r[b]).norm() / (0.5 * (h[a] + h[b]));
         if (!(R > 0.0 && R < 2.0)) continue;
-        pairs_.push_back({a, b, (1.0 - 0.25 * R) / (0.25 * R) / 3.0 * inv_dt, b < clamp_begin ? m[a] / m[b] : 0.0, normal[b], -1, -1});
+        pairs_.push_back({a, b, barrier_weight(R) * inv_dt, b < clamp_begin ? m[a] / m[b] : 0.0, normal[b], -1, -1});
       }
     }
   }
-  const std::vector<Pair>& pairs() const { return pairs_; }
 
   /// Adds f_I of the velocities in y to the accelerations in ydot.
   void add_accelerations(const StateLayout<D>& L, const Real* y, Real* ydot) const {
@@ -72,7 +72,7 @@ template <int D> class ImplicitBarrier {
   /// Adds J w, the Jacobian of the last linearize() applied to w.
   void add_jacobian_times(const StateLayout<D>& L, const Real* w, Real* jw) const {
     for (const Pair& p : approaching_) {
-      const Real du = (L.velocity(w, p.fluid) - L.velocity(w, p.solid)).dot(p.normal);
+      const Real du = approach(L, w, p);
       L.velocity(jw, p.fluid) -= p.rate * du * p.normal;
       L.velocity(jw, p.solid) += p.mass_ratio * p.rate * du * p.normal;
     }
