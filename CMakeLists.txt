@@ -72,7 +72,9 @@ add_library(sphfsi_lib STATIC
   src/io/case_file.cpp
   src/io/reference_data.cpp
   integrators/predictor_corrector.cpp
+  integrators/symplectic.cpp
   integrators/arkode_erk.cpp
+  integrators/low_storage_tables.cpp
   integrators/arkode_mri.cpp
   integrators/arkode_imex.cpp
   integrators/threaded_nvector.cpp

@@ -40,6 +40,13 @@ ALPHAS = ["1", "0.5", "0.2", "0.1", "0.05", "0.02", "0"]
 # label, --integrator, order, new right-hand-side evaluations per step
 INTEGRATORS = [
     ("pc", "pc", 2, 2),
+    # The schemes SPH codes run (integrators/symplectic.hpp): leapfrog kick-drift-kick (one
+    # evaluation, densities and stresses kicked; two, partitioned: velocities kicked, the rest
+    # drifted), DualSPHysics' symplectic position Verlet and its Verlet scheme.
+    ("kdk", "kdk", 2, 1),
+    ("kdk2", "kdk2", 2, 2),
+    ("symplectic", "symplectic", 2, 2),
+    ("verlet", "verlet", 1, 1),
     ("heun-euler", "erk:ARKODE_HEUN_EULER_2_1_2", 2, 2),
     ("bs3", "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3", 3, 3),
     ("ark436", "erk:ARKODE_ARK436L2SA_ERK_6_3_4", 4, 6),
@@ -48,7 +55,13 @@ INTEGRATORS = [
     # ARKStep's ImEx pair: the barrier force (where a scene has one) in its DIRK half, the rest
     # explicit; without a barrier its ERK half alone does the work.
     ("ark324", "ark:ark324", 3, 4),
+    # The low-storage tables TrixiParticles.jl recommends for SPH (RDPK3SpFSAL35: first same as
+    # last, five new evaluations a step).
+    ("ck2n54", "erk:CarpenterKennedy2N54", 4, 5),
+    ("rdpk35", "erk:RDPK3SpFSAL35", 3, 5),
 ]
+# The members with an error controller (dt=auto adaptive); the others' dt=auto is the CFL limit.
+ADAPTIVE = {spec for _, spec, *_ in INTEGRATORS if spec.startswith(("erk:", "ark:")) and spec != "erk:CarpenterKennedy2N54"}
 # Multi-rate integrators for fluid-solid cases, the solid with as many fast steps as its limit needs:
 # the sub-cycled pc, and ARKode's MRIStep (third order, its fast steps stable to a larger CFL number,
 # docs/performance.md). Their fixed steps are the fluid's, so their ladders reach further.
@@ -70,6 +83,9 @@ GATE = {"ci": SINGLE_RATE + ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.00
 GATE_H = ["shear_modulus=7.259e6", "bulk_modulus=33.875e6"]
 GATE_D = ["shear_modulus=1.281e6", "bulk_modulus=5.978e6"]
 
+SPHINXSYS_DAM_BREAK = ["column_width=1.2", "column_height=0.6", "tank_length=3.2196", "tank_height=1.8", "dx=0.015",
+                       "c0=48.52"]
+
 TARGETS = {
     "oscillating-plate": ("oscillating-plate", [], PLATE, ALPHAS, "Gray's plate, v0L = 0.01, artificial stress on"),
     "elastic-gate": ("elastic-gate", [], GATE, ALPHAS, "the rubber gate released by the water column"),
@@ -77,6 +93,10 @@ TARGETS = {
                   ALPHAS, "flow under the rigid gate"),
     "dam-break": ("dam-break", [], {"ci": ["dx=0.01", "t_end=0.05"], "docs": ["dx=0.005", "t_end=0.2"], "paper": []},
                   ALPHAS, "Martin & Moyce's dam break"),
+    # SPHinXsys' own 2D dam break (H = 0.6 m, dx = H/40, c0 = 20 sqrt(gH), to 20 sqrt(H/g)).
+    "dam-break-sphinxsys": ("dam-break", SPHINXSYS_DAM_BREAK,
+                            {"ci": ["t_end=0.1"], "docs": ["t_end=1"], "paper": ["t_end=4.946"]},
+                            ALPHAS, "SPHinXsys' dam break, H = 0.6 m, dx = 0.015 m"),
     # Hard cases: what goes wrong is in docs/integrators.md.
     "plate-tensile": ("oscillating-plate", ["artificial_stress=false"], PLATE, ALPHAS,
                       "the plate without the artificial stress: tensile instability"),
@@ -199,6 +219,7 @@ def statistics(folder):
     r = read_record(folder)
     s = r.get("integrator", {}).get("statistics", {})
     return {"wall_s": r.get("wall_time_s"), "steps": s.get("steps"), "rhs_evaluations": s.get("rhs_calls_total"),
+            "neighbor_builds": r.get("neighbor_list", {}).get("builds"),
             "stability_limited_steps": s.get("stability_limited_steps"),
             "accuracy_limited_steps": s.get("accuracy_limited_steps"), "rejected_error": s.get("rejected_error")}
 
@@ -274,7 +295,7 @@ def stability(a):
     # Adaptive runs: every ERK table at each rtol, the scene's step limit (cfl) as the cap.
     adaptive = {}
     for lab, spec, *_ in integrators:
-        if spec == "pc":
+        if spec not in ADAPTIVE:
             continue
         for al in alphas:
             for rt in (a.rtols.split(",") if a.rtols else RTOLS):
@@ -390,7 +411,7 @@ def work_precision(a):
             continue
         for c in fixed:
             members[f"{lab}_cfl{c:g}"] = [f"integrator={spec}", f"dt={c * unit:.9g}"]
-        if spec != "pc" and not a.no_adaptive:
+        if spec in ADAPTIVE and not a.no_adaptive:
             for rt in (a.rtols.split(",") if a.rtols else ["1e-3", "1e-5", "1e-7"]):
                 members[f"{lab}_rtol{rt}"] = [f"integrator={spec}", "dt=auto", f"rtol={rt}", f"atol={rt}"]
     for lab, spec_sets, ladder in MULTIRATE if case == "elastic-gate" else []:

@@ -11,6 +11,7 @@
 
 #include "integrators/arkode_errors.hpp"
 #include "integrators/arkode_stepping.hpp"
+#include "integrators/low_storage_tables.hpp"
 #include "integrators/threaded_nvector.hpp"
 
 namespace sphfsi {
@@ -22,11 +23,18 @@ const std::vector<std::string>& ArkodeErk::table_names() {
       "ARKODE_ZONNEVELD_5_3_4",      "ARKODE_ARK436L2SA_ERK_6_3_4",   "ARKODE_SAYFY_ABURUB_6_3_4",
       "ARKODE_CASH_KARP_6_4_5",      "ARKODE_FEHLBERG_6_4_5",         "ARKODE_DORMAND_PRINCE_7_4_5",
       "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6",           "ARKODE_FEHLBERG_13_7_8",
-      "ARKODE_KNOTH_WOLKE_3_3",      "ARKODE_ARK437L2SA_ERK_7_3_4",   "ARKODE_ARK548L2SAb_ERK_8_4_5"};
+      "ARKODE_KNOTH_WOLKE_3_3",      "ARKODE_ARK437L2SA_ERK_7_3_4",   "ARKODE_ARK548L2SAb_ERK_8_4_5",
+      // Built here from their low-storage coefficients (low_storage_tables.hpp).
+      "CarpenterKennedy2N54",        "RDPK3SpFSAL35"};
   return names;
 }
 
 namespace {
+
+ARKodeButcherTable load_table(const std::string& name) {
+  if (ARKodeButcherTable t = load_low_storage_table(name)) return t;
+  return ARKodeButcherTable_LoadERKByName(name.c_str());
+}
 
 /// SUNDIALS before 6.6 (LLNL/sundials issue #311, fixed by PR #324) treats every table with
 /// c_s = 1 as first-same-as-last and reuses its last stage as f(y_{n+1}), which is wrong where
@@ -101,10 +109,13 @@ ArkodeErk::ArkodeErk(const std::string& table_name, const IntegratorSettings& se
     msg << ')';
     throw InputError(msg.str());
   }
-  ARKodeButcherTable table = ARKodeButcherTable_LoadERKByName(table_name.c_str());
+  ARKodeButcherTable table = load_table(table_name);
   order_ = table->q;
   fsal_stage_added_ = needs_fsal_stage(table);
+  const bool embedded = table->d != nullptr;
   ARKodeButcherTable_Free(table);
+  if (!embedded && settings.fixed_step <= 0.0)
+    throw InputError("Butcher table " + table_name + " has no embedded method for adaptive steps: give a fixed dt");
 }
 
 ArkodeErk::~ArkodeErk() { delete impl_; }
@@ -123,7 +134,7 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
   if (!m.mem) throw std::runtime_error("ERKStepCreate failed");
   m.check(ERKStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "SetErrHandlerFn");
   m.check(ERKStepSetUserData(m.mem, &m), "SetUserData");
-  ARKodeButcherTable table = ARKodeButcherTable_LoadERKByName(table_.c_str());
+  ARKodeButcherTable table = load_table(table_);
   if (fsal_stage_added_) {
     ARKodeButcherTable completed = with_fsal_stage(table);
     ARKodeButcherTable_Free(table);
@@ -167,7 +178,7 @@ IntegratorState ArkodeErk::save() const {
   return s;
 }
 
-void ArkodeErk::restore(OdeSystem& system, const IntegratorState& s, Real* y) {
+void ArkodeErk::restore(OdeSystem& system, const IntegratorState& s, const IntegratorVectors&, Real* y) {
   initialize(system, s.at("t"), y);
   resumed_stats_ = restore_stats(s);
   if (settings_.fixed_step <= 0.0 && s.at("next_step") > 0.0)

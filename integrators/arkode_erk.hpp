@@ -22,7 +22,7 @@ class ArkodeErk final : public Integrator {
   /// no API for them): the error controller's history and the FSAL stage, so an adaptive run
   /// resumed from a checkpoint takes slightly different steps; a fixed-step one does not.
   IntegratorState save() const override;
-  void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
+  void restore(OdeSystem& system, const IntegratorState& state, const IntegratorVectors& vectors, Real* y) override;
   double time() const override { return t_; }
   IntegratorStats stats() const override;
   std::string name() const override { return "erk:" + table_; }

@@ -130,7 +130,7 @@ IntegratorState ArkodeImex::save() const {
   return s;
 }
 
-void ArkodeImex::restore(OdeSystem& system, const IntegratorState& s, Real* y) {
+void ArkodeImex::restore(OdeSystem& system, const IntegratorState& s, const IntegratorVectors&, Real* y) {
   initialize(system, s.at("t"), y);
   resumed_stats_ = restore_stats(s);
   if (settings_.fixed_step <= 0.0 && s.at("next_step") > 0.0)

@@ -25,7 +25,7 @@ class ArkodeImex final : public Integrator {
   /// As ArkodeErk: the time, the next step and the statistics (a fixed-step run resumes bit
   /// for bit, an adaptive one with slightly different steps).
   IntegratorState save() const override;
-  void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
+  void restore(OdeSystem& system, const IntegratorState& state, const IntegratorVectors& vectors, Real* y) override;
   double time() const override { return t_; }
   IntegratorStats stats() const override;
   std::string name() const override { return "ark:" + short_name_; }

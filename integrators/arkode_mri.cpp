@@ -303,7 +303,7 @@ IntegratorState ArkodeMri::save() const {
   return s;
 }
 
-void ArkodeMri::restore(OdeSystem& system, const IntegratorState& s, Real* y) {
+void ArkodeMri::restore(OdeSystem& system, const IntegratorState& s, const IntegratorVectors&, Real* y) {
   initialize(system, s.at("t"), y);
   impl_->t0 = s.at("t0");
   impl_->steps_taken = long(s.at("fixed_steps_taken"));

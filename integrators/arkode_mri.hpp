@@ -29,7 +29,7 @@ class ArkodeMri final : public Integrator {
   bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
   /// Fixed steps only, so the time, the step lattice and the statistics are all there is to keep.
   IntegratorState save() const override;
-  void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
+  void restore(OdeSystem& system, const IntegratorState& state, const IntegratorVectors& vectors, Real* y) override;
   double time() const override { return t_; }
   IntegratorStats stats() const override;
   std::string name() const override { return "mri:" + coupling_; }

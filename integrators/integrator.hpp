@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "src/core/ode_system.hpp"
 
@@ -23,18 +24,22 @@ struct IntegratorStats {
 /// What a checkpoint keeps of an integrator beside the state vector: named numbers (times,
 /// step counts, step sizes, statistics).
 using IntegratorState = std::map<std::string, double>;
+/// And the vectors a checkpoint keeps of an integrator (an earlier state of a multistep scheme,
+/// the point a reused rate was taken at), by name.
+using IntegratorVectors = std::map<std::string, std::vector<Real>>;
 
 /// Asked between steps; true ends advance_to early (an interrupted run).
 using StopRequest = std::function<bool()>;
 
 /// Settings common to every integrator, from the case parameters.
 struct IntegratorSettings {
-  std::string spec = "pc";  // "pc" or "erk:TABLE_NAME"
+  std::string spec = "pc";  // "pc", "kdk", "kdk2", "symplectic", "verlet", "erk:TABLE", "ark:PAIR", "mri:COUPLING"
   double fixed_step = 0.0;  // > 0: fixed step [s]; 0: CFL limit (pc) or adaptive (erk)
   int substeps = 1;         // pc: fast sub-steps per step (multi-rate); 0: from the stability limits
   double rtol = 1e-4;
   double atol = 1e-4;       // times each component's natural scale
-  bool implicit = false;    // pc: the system's implicit part (OdeSystem::solve_implicit) by backward Euler
+  bool implicit = false;    // pc and symplectic.hpp's schemes: the system's implicit part (OdeSystem::solve_implicit)
+  int verlet_steps = 40;    // verlet: every this many steps one forward-Euler step
 };
 
 class Integrator {
@@ -52,8 +57,9 @@ class Integrator {
   virtual int order() const = 0;
   /// Everything besides y that the integrator needs to go on exactly as it would have.
   virtual IntegratorState save() const = 0;
+  virtual IntegratorVectors save_vectors() const { return {}; }
   /// Instead of initialize(): continues from a checkpoint, y holding its state vector.
-  virtual void restore(OdeSystem& system, const IntegratorState& state, Real* y) = 0;
+  virtual void restore(OdeSystem& system, const IntegratorState& state, const IntegratorVectors& vectors, Real* y) = 0;
   /// Anything a reader of the run record should know about how the method ran.
   virtual std::string notes() const { return ""; }
 };

@@ -1,5 +1,7 @@
 #include "integrators/predictor_corrector.hpp"
 
+#include "integrators/stepping_rules.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -33,13 +35,7 @@ void PredictorCorrector::slow_rate(double t, const Real* y, Real* rate) {
 }
 void PredictorCorrector::predict(double dt) {
   system_->increment(y_, 0.5 * dt, rate_.data(), half_.data(), everything_);
-  if (implicit_) {
-    // z = a + g f_I(z): f_I at the solution is (z - a) / g, without evaluating it again.
-    const double g = 0.5 * dt;
-    implicit_rate_ = half_;
-    system_->solve_implicit(t_ + g, g, half_.data());
-    for_each_component(everything_, [&](std::size_t k) { implicit_rate_[k] = (half_[k] - implicit_rate_[k]) / g; });
-  }
+  if (implicit_) implicit_stage(*system_, t_ + 0.5 * dt, 0.5 * dt, half_.data(), implicit_rate_);
   system_->finish_stage(t_ + 0.5 * dt, half_.data());
 }
 void PredictorCorrector::add_implicit_rate(Real* rate) {
@@ -107,7 +103,7 @@ IntegratorState PredictorCorrector::save() const {
   return s;
 }
 
-void PredictorCorrector::restore(OdeSystem& system, const IntegratorState& s, Real* y) {
+void PredictorCorrector::restore(OdeSystem& system, const IntegratorState& s, const IntegratorVectors&, Real* y) {
   initialize(system, s.at("t0"), y);
   t_ = s.at("t");
   fixed_steps_taken_ = long(s.at("fixed_steps_taken"));
@@ -115,26 +111,15 @@ void PredictorCorrector::restore(OdeSystem& system, const IntegratorState& s, Re
 }
 
 bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
-  // Steps that land within this fraction of a step of t_out land on it.
-  constexpr double land = 1e-9;
   while (t_ < t_out) {
-    double t_next;
-    bool on_lattice = false;
+    NextStep next{};
     try {
       evaluate_start();
-      if (fixed_step_ > 0.0) {
-        // Fixed steps sit on t0 + k dt (no drift); an output time between two of them gets a
-        // shortened step to it, and the next step goes on to the lattice point.
-        const double lattice = t0_ + double(fixed_steps_taken_ + 1) * fixed_step_;
-        on_lattice = lattice <= t_out + land * fixed_step_;
-        t_next = on_lattice ? lattice : t_out;
-        if (std::abs(t_next - t_out) <= land * fixed_step_) t_next = t_out;
-      } else {
-        const double dt = multirate() ? system_->max_slow_step(t_, y_) : system_->max_stable_step(t_, y_);
+      next = next_step(t_, t_out, t0_, fixed_steps_taken_, fixed_step_, [&] {
         ++stats_.stability_limited;
-        t_next = t_ + dt >= t_out - land * dt ? t_out : t_ + dt;
-      }
-      const double dt = t_next - t_;
+        return multirate() ? system_->max_slow_step(t_, y_) : system_->max_stable_step(t_, y_);
+      });
+      const double dt = next.t_next - t_;
       if (multirate()) {
         const int m = substeps_ > 0 ? substeps_ : std::max(1, int(std::ceil(dt / system_->max_fast_step(t_, y_) - 1e-9)));
         multirate_step(dt, m);
@@ -146,8 +131,8 @@ bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
       msg << e.what() << " (pc step " << stats_.steps + 1 << ", t = " << t_ << " s)";
       throw DivergenceError(msg.str());
     }
-    if (on_lattice) ++fixed_steps_taken_;
-    t_ = t_next;
+    if (next.on_lattice) ++fixed_steps_taken_;
+    t_ = next.t_next;
     if (t_ < t_out && stop && stop()) return false;
   }
   return true;

@@ -35,7 +35,7 @@ class PredictorCorrector final : public Integrator {
   void initialize(OdeSystem& system, double t0, Real* y) override;
   bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
   IntegratorState save() const override;
-  void restore(OdeSystem& system, const IntegratorState& state, Real* y) override;
+  void restore(OdeSystem& system, const IntegratorState& state, const IntegratorVectors& vectors, Real* y) override;
   double time() const override { return t_; }
   IntegratorStats stats() const override { return stats_; }
   std::string name() const override { return substeps_ == 1 ? "pc" : "pc-multirate"; }

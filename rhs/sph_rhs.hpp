@@ -154,6 +154,11 @@ template <int D> class SphRhs final : public OdeSystem {
     if (solid_coupling_pass_) solid_coupling_pass_->run(neighbors_, fields_);
     end_evaluation(ydot, start);
   }
+  /// The moving particles' positions and velocities, and every particle's density.
+  Kinematics kinematics() const override {
+    const std::size_t v = layout_.velocity_offset(), rho = layout_.density_offset();
+    return {{{layout_.position_offset(), v}}, {{v, rho}}, {{rho, layout_.stress_offset()}}};
+  }
   /// The ImEx split: f_I is the barrier force (on the fluid and its reaction on the gate), f_E
   /// the same passes with the barrier's 1/dt_b set to zero.
   bool has_implicit_part() const override { return scene_.has(Term::barrier_force); }

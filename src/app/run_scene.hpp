@@ -211,6 +211,7 @@ template <int D> int run_scene(const RunSetup& setup) {
     c.record = {{"case", scene.case_name}, {"parameters", p.to_json()}, {"time_s", t_now},
                 {"integrator", integrator->save()}, {"counters", counters()}};
     c.state = y;
+    c.integrator_vectors = integrator->save_vectors();
     c.frame_times = frames.times();
     c.probe_times = table.time;
     for (const auto& row : table.rows) c.probe_values.insert(c.probe_values.end(), row.begin(), row.end());
@@ -235,7 +236,7 @@ template <int D> int run_scene(const RunSetup& setup) {
     std::size_t next_frame = 0, next_probe = 0;
     if (resumed) {
       std::copy(resumed->state.begin(), resumed->state.end(), y.begin());
-      integrator->restore(rhs, resumed->record.at("integrator").get<IntegratorState>(), y.data());
+      integrator->restore(rhs, resumed->record.at("integrator").get<IntegratorState>(), resumed->integrator_vectors, y.data());
       const double done = t * (1.0 + 1e-12) + 1e-300;  // output times up to the checkpoint are written
       while (next_frame < frame_times.size() && frame_times[next_frame] <= done) ++next_frame;
       while (next_probe < probe_times.size() && probe_times[next_probe] <= done) ++next_probe;

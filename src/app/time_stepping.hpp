@@ -35,7 +35,10 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
   settings.fixed_step = p.get_real_or_auto("dt").value_or(0.0);
   settings.rtol = p.get_real("rtol");
   settings.atol = p.get_real("atol");
+  settings.verlet_steps = int(p.get_integer("verlet_steps"));
   const bool pc = settings.spec == "pc", mri = detail::starts_with(settings.spec, "mri:");
+  // The SPH codes' schemes (symplectic.hpp) take the barrier as pc does.
+  const bool sph_scheme = settings.spec == "kdk" || settings.spec == "kdk2" || settings.spec == "symplectic" || settings.spec == "verlet";
   // ARKStep's pairs and MRIStep's ImEx couplings take the implicit part implicitly, always.
   const bool imex = detail::starts_with(settings.spec, "ark:") || (mri && ArkodeMri::is_imex(settings.spec.substr(4)));
   const bool fluid_and_solid = scene.has_fluid() && scene.has_solid();
@@ -47,7 +50,8 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
     throw InputError("substeps = " + std::to_string(substeps) +
                      " (multi-rate) needs the pc or an mri integrator and a scene with fluid and solid");
   settings.substeps = multirate ? int(substeps) : 1;
-  if (scene.has(Term::density_summation) && !pc) throw InputError("density = summation works with the pc integrator only");
+  if (scene.has(Term::density_summation) && !pc && !sph_scheme)
+    throw InputError("density = summation works with the pc, kdk, kdk2, symplectic and verlet integrators only");
 
   make_integrator(settings);  // an unknown name or a setting it cannot take: its own message first
   if (scene.has(Term::barrier_force)) {
@@ -61,7 +65,7 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
     if (o.barrier_step_from_run) o.barrier_step = step * gain;
     // The pc takes the barrier implicitly at the scene's dt_b; at the stable rule's dt_b the
     // explicit form is stable and is kept, so earlier runs reproduce.
-    settings.implicit = pc && !o.barrier_step_from_run;
+    settings.implicit = (pc || sph_scheme) && !o.barrier_step_from_run;
     // An explicit step above dt_b / gain reverses approaching pairs and grows (docs/validation.md).
     const bool fixed_explicit = !settings.implicit && !imex && (settings.fixed_step > 0.0 || mri);
     if (fixed_explicit && step * gain > o.barrier_step * (1.0 + 1e-9))

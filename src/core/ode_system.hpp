@@ -93,9 +93,20 @@ class OdeSystem {
   virtual void prepare_implicit_jacobian(Real /*t*/, const Real* /*y*/) {}
   virtual void implicit_jacobian_times(const Real* /*w*/, Real* jw) { std::fill(jw, jw + size(), 0.0); }
 
-  /// Hooks for the predictor-corrector only. y_out = y0 + dt * rate on the components in `part`
-  /// (the others of y_out are left as they are), where the system may apply a semi-implicit
-  /// update to some fields (METHOD Eq. 28) ...
+  /// For schemes that move positions apart from the other fields (leapfrog, symplectic and
+  /// Verlet schemes): which components are positions, which is the velocity of each (the same
+  /// count, in the same order), and which are densities (a scheme may update them by its own
+  /// rule). A position's rate is its velocity plus whatever the system adds to it (XSPH), which
+  /// may depend on velocities. The rest (velocities, densities, stresses) is kicked by its rate.
+  /// Systems without positions leave the ranges empty.
+  struct Kinematics {
+    ComponentRanges positions, velocities, densities;
+  };
+  virtual Kinematics kinematics() const { return {}; }
+
+  /// Hooks for the predictor-corrector and the schemes above. y_out = y0 + dt * rate on the
+  /// components in `part` (the others of y_out are left as they are), where the system may
+  /// apply a semi-implicit update to some fields (METHOD Eq. 28) ...
   virtual void increment(const Real* y0, Real dt, const Real* rate, Real* y_out, const ComponentRanges& part) {
     for_each_component(part, [&](std::size_t k) { y_out[k] = y0[k] + dt * rate[k]; });
   }

@@ -54,6 +54,8 @@ template <class T> std::vector<T> read_checked(hid_t file, const char* name, hid
   return data;
 }
 
+std::string vector_dataset(const std::string& name) { return "integrator_vector." + name; }
+
 std::string file_name(long sequence) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "checkpoint_%06ld.h5", sequence);
@@ -71,6 +73,11 @@ Checkpoint read_file(const std::string& path) {
     c.frame_times = read_checked<double>(file, "frame_times", H5T_NATIVE_DOUBLE);
     c.probe_times = read_checked<double>(file, "probe_times", H5T_NATIVE_DOUBLE);
     c.probe_values = read_checked<double>(file, "probe_values", H5T_NATIVE_DOUBLE);
+    const nlohmann::json sizes = c.record.value("integrator_vectors", nlohmann::json::object());
+    for (const auto& [name, size] : sizes.items()) {
+      auto& v = c.integrator_vectors[name] = read_checked<double>(file, vector_dataset(name).c_str(), H5T_NATIVE_DOUBLE);
+      if (v.size() != size.get<std::size_t>()) throw std::runtime_error("incomplete (integrator vector " + name + ")");
+    }
   } catch (...) {
     H5Fclose(file);
     throw;
@@ -109,6 +116,7 @@ void write_checkpoint(const std::string& run_dir, const Checkpoint& c, int keep)
   record["state_size"] = c.state.size();
   record["frames"] = c.frame_times.size();
   record["probe_rows"] = c.probe_times.size();
+  for (const auto& [name, v] : c.integrator_vectors) record["integrator_vectors"][name] = v.size();
   const std::string text = record.dump();
 
   const hid_t file = create_hdf5_file(tmp);
@@ -118,6 +126,8 @@ void write_checkpoint(const std::string& run_dir, const Checkpoint& c, int keep)
     write_checked(file, "frame_times", c.frame_times.data(), c.frame_times.size(), H5T_NATIVE_DOUBLE);
     write_checked(file, "probe_times", c.probe_times.data(), c.probe_times.size(), H5T_NATIVE_DOUBLE);
     write_checked(file, "probe_values", c.probe_values.data(), c.probe_values.size(), H5T_NATIVE_DOUBLE);
+    for (const auto& [name, v] : c.integrator_vectors)
+      write_checked(file, vector_dataset(name).c_str(), v.data(), v.size(), H5T_NATIVE_DOUBLE);
   } catch (...) {
     H5Fclose(file);
     fs::remove(tmp);

@@ -74,6 +74,14 @@ class BadInput(unittest.TestCase):
     def test_unknown_integrator(self):
         self.assert_input_error(run("run", "dam-break", "--integrator", "rk4", *self.out()), "unknown integrator")
 
+    def test_sph_scheme_settings(self):
+        self.assert_input_error(run("run", "dam-break", "--integrator", "verlet", "--set", "verlet_steps=0", *self.out()),
+                                "verlet_steps")
+        self.assert_input_error(run("run", "dam-break", "--integrator", "kdk", "--set", "substeps=3", *self.out()),
+                                "substeps = 3")
+        self.assert_input_error(run("run", "dam-break", "--integrator", "erk:CarpenterKennedy2N54", *self.out()),
+                                "CarpenterKennedy2N54", "fixed dt")
+
     def test_mri_settings(self):
         mri = ["--integrator", "mri:ARKODE_MRI_GARK_ERK33a"]
         self.assert_input_error(run("run", "elastic-gate", "--integrator", "mri:NOPE", *self.out()),

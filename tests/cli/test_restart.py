@@ -174,6 +174,21 @@ class KillAndResume(RunFolders):
                 self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
 
 
+    def test_the_sph_schemes_resume_bit_identical(self):
+        # kdk's reused rate and verlet's earlier level are kept in the checkpoint beside y; the
+        # gate has the implicit barrier and the solid's Eq. 28 stress update, the plate the
+        # artificial stress. A scheme that saved y alone would resume a different run.
+        for case, sets, t_end, t_half in [
+                ("elastic-gate", ["--set", "dx=0.0025", "--set", "dx_solid=0.00125", "--set", "frame_interval=0.001",
+                                  "--set", "checkpoint_interval=0.002"], 0.004, 0.002),
+                ("oscillating-plate", ["--set", "dx=0.004", "--set", "frame_interval=0.01",
+                                       "--set", "checkpoint_interval=0.01"], 0.04, 0.02)]:
+            for integrator in ["kdk", "kdk2", "symplectic", "verlet --set verlet_steps=7"]:
+                with self.subTest(case=case, integrator=integrator):
+                    reference, out = self.whole_and_resumed(case, integrator, sets + [*QUIET, "--threads", "1"], t_end, t_half)
+                    self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
+
+
 class SweepInterrupt(RunFolders):
     def test_an_interrupted_sweep_resumes_its_members(self):
         case, sets = "elastic-gate", CASES["elastic-gate"]
@@ -311,6 +326,17 @@ class Determinism(RunFolders):
                 one, two = self.path(case + "-1"), self.path(case + "-2")
                 for out, threads in [(one, "1"), (two, "2")]:
                     r = sphfsi("run", case, *sets, *QUIET, "--threads", threads, "--out", out)
+                    self.assertEqual(r.returncode, 0, r.stderr)
+                self.assert_same_run(one, two)
+
+    def test_the_sph_schemes_do_not_depend_on_the_thread_count(self):
+        # Their own loops over positions, densities and the implicit stage, threaded or not.
+        for integrator in ["kdk", "kdk2", "symplectic", "verlet"]:
+            with self.subTest(integrator=integrator):
+                sets = ["--set", f"integrator={integrator}", *CASES["elastic-gate"]]
+                one, two = self.path(integrator + "-1"), self.path(integrator + "-2")
+                for out, threads in [(one, "1"), (two, "2")]:
+                    r = sphfsi("run", "elastic-gate", *sets, *QUIET, "--threads", threads, "--out", out)
                     self.assertEqual(r.returncode, 0, r.stderr)
                 self.assert_same_run(one, two)
 

@@ -27,13 +27,15 @@ struct Oscillator final : OdeSystem {
   }
   Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
   void component_scales(Real* s) const override { s[0] = 1.0, s[1] = w; }
+  Kinematics kinematics() const override { return {{{0, 1}}, {{1, 2}}, {}}; }
 };
 
-double final_error(const std::string& spec, double dt, double t_end) {
+double final_error(const std::string& spec, double dt, double t_end, int verlet_steps = 40) {
   Oscillator ode;
   IntegratorSettings s;
   s.spec = spec;
   s.fixed_step = dt;
+  s.verlet_steps = verlet_steps;
   auto integrator = make_integrator(s);
   std::vector<Real> y = {1.0, 0.0};
   integrator->initialize(ode, 0.0, y.data());
@@ -43,8 +45,8 @@ double final_error(const std::string& spec, double dt, double t_end) {
   return std::hypot(y[0] - std::cos(ode.w * t_end), (y[1] + ode.w * std::sin(ode.w * t_end)) / ode.w);
 }
 
-double observed_order(const std::string& spec, double dt) {
-  const double e1 = final_error(spec, dt, 2.0), e2 = final_error(spec, dt / 2, 2.0);
+double observed_order(const std::string& spec, double dt, int verlet_steps = 40) {
+  const double e1 = final_error(spec, dt, 2.0, verlet_steps), e2 = final_error(spec, dt / 2, 2.0, verlet_steps);
   return std::log2(e1 / e2);
 }
 
@@ -175,7 +177,10 @@ TEST_CASE("ERK tables reach their order at fixed steps", "[integrator]") {
                                                 {"ARKODE_BOGACKI_SHAMPINE_4_2_3", 3},
                                                 {"ARKODE_ARK436L2SA_ERK_6_3_4", 4},
                                                 {"ARKODE_DORMAND_PRINCE_7_4_5", 5},
-                                                {"ARKODE_VERNER_8_5_6", 6}};
+                                                {"ARKODE_VERNER_8_5_6", 6},
+                                                // Built from their low-storage coefficients.
+                                                {"CarpenterKennedy2N54", 4},
+                                                {"RDPK3SpFSAL35", 3}};
   for (const auto& [name, q] : tables) {
     INFO(name);
     const double dt = q >= 5 ? 0.05 : 0.02;
@@ -184,10 +189,14 @@ TEST_CASE("ERK tables reach their order at fixed steps", "[integrator]") {
 }
 
 TEST_CASE("adaptive ERK meets its tolerance", "[integrator]") {
-  for (double rtol : {1e-5, 1e-8}) {
+  // RDPK3SpFSAL35: catches an embedding built wrong from its low-storage weights (the error
+  // estimate would not shrink with the step, and the tolerance would not be met).
+  for (const auto& [table, rtol] : std::vector<std::pair<std::string, double>>{
+           {"ARKODE_DORMAND_PRINCE_7_4_5", 1e-5}, {"ARKODE_DORMAND_PRINCE_7_4_5", 1e-8}, {"RDPK3SpFSAL35", 1e-6}}) {
+    INFO(table << " " << rtol);
     Oscillator ode;
     IntegratorSettings s;
-    s.spec = "erk:ARKODE_DORMAND_PRINCE_7_4_5";
+    s.spec = "erk:" + table;
     s.rtol = rtol;
     s.atol = rtol;
     auto integrator = make_integrator(s);
@@ -198,7 +207,7 @@ TEST_CASE("adaptive ERK meets its tolerance", "[integrator]") {
     CHECK(err < 100 * rtol);
     const IntegratorStats st = integrator->stats();
     CHECK(st.steps > 0);
-    CHECK(st.rhs_evaluations >= 6 * st.steps);
+    CHECK(st.rhs_evaluations >= 5 * st.steps);
   }
 }
 
@@ -208,6 +217,11 @@ TEST_CASE("unknown integrators and tables are input errors", "[integrator]") {
   CHECK_THROWS_AS(make_integrator(s), InputError);
   s.spec = "erk:ARKODE_NO_SUCH_TABLE";
   CHECK_THROWS_AS(make_integrator(s), InputError);
+  s.spec = "erk:CarpenterKennedy2N54";  // no embedded method: fixed steps only
+  CHECK_THROWS_WITH(make_integrator(s), Catch::Contains("CarpenterKennedy2N54") && Catch::Contains("fixed dt"));
+  s.spec = "verlet";
+  s.verlet_steps = 0;
+  CHECK_THROWS_WITH(make_integrator(s), Catch::Contains("verlet_steps = 0"));
 }
 
 TEST_CASE("threaded vector operations: as the serial ones compute them, whatever the thread count", "[integrator]") {
@@ -321,6 +335,7 @@ struct StiffDamping final : OdeSystem {
   }
   Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
   void component_scales(Real* s) const override { s[0] = 1.0, s[1] = w; }
+  Kinematics kinematics() const override { return {{{0, 1}}, {{1, 2}}, {}}; }
   /// x(t) from x(0) = 1, v(0) = 0 (overdamped: two real roots).
   std::pair<double, double> exact(double t) const {
     const double d = std::sqrt(lambda * lambda - 4.0 * w * w), r1 = 0.5 * (-lambda + d), r2 = 0.5 * (-lambda - d);
@@ -377,5 +392,114 @@ TEST_CASE("ImEx: a name that is not an additive pair is an input error naming it
     IntegratorSettings s;
     s.spec = bad;
     CHECK_THROWS_WITH(make_integrator(s), Catch::Contains(std::string(bad).substr(4)) && Catch::Contains("not an additive pair"));
+  }
+}
+
+namespace {
+
+/// The oscillator's energy relative to its start after `periods` periods at w dt = wdt.
+double energy_ratio(const std::string& spec, double wdt, int periods) {
+  Oscillator ode;
+  IntegratorSettings s;
+  s.spec = spec;
+  s.fixed_step = wdt / ode.w;
+  auto integrator = make_integrator(s);
+  std::vector<Real> y = {1.0, 0.0};
+  integrator->initialize(ode, 0.0, y.data());
+  const double t_end = periods * 2.0 * M_PI / ode.w;
+  try {
+    integrator->advance_to(t_end);
+  } catch (const DivergenceError&) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double e = y[0] * y[0] + y[1] * y[1] / (ode.w * ode.w);
+  return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+TEST_CASE("SPH schemes: kdk, kdk2, symplectic and verlet at an even verlet_steps are second order", "[integrator][symplectic]") {
+  // Catches: a kick or drift of the wrong length, the drift with the old velocity, the reused
+  // rate not the one of the last drift, a stale level in the verlet scheme.
+  CHECK(observed_order("kdk", 0.01) == Approx(2.0).margin(0.1));
+  CHECK(observed_order("kdk2", 0.01) == Approx(2.0).margin(0.1));
+  CHECK(observed_order("symplectic", 0.01) == Approx(2.0).margin(0.1));
+  // Verlet's forward-Euler step errs by O(dt^2) on the level it starts; at an even verlet_steps
+  // the next forward-Euler step discards that level, at an odd one it keeps it, and the errors
+  // add up to first order.
+  CHECK(observed_order("verlet", 0.002) == Approx(2.0).margin(0.2));
+  CHECK(observed_order("verlet", 0.002, 7) == Approx(1.0).margin(0.2));
+}
+
+TEST_CASE("SPH schemes: the leapfrog schemes keep an undamped wave's energy up to w dt < 2", "[integrator][symplectic]") {
+  // The property the issue asks of them at low artificial viscosity: |R(i w dt)| = 1 for
+  // w dt < 2, where pc's stability function grows (|R|^2 = 1 + (w dt)^4 / 4).
+  for (const char* spec : {"kdk", "kdk2", "symplectic"}) {
+    INFO(spec);
+    // At w dt = 1.5 the energy oscillates within (1 - (w dt)^2 / 4)^{+-1} of its start.
+    const double e = energy_ratio(spec, 1.5, 200);
+    CHECK(e > 0.2);
+    CHECK(e < 5.0);
+    CHECK_FALSE(energy_ratio(spec, 2.1, 200) < 1e3);  // beyond the limit it grows
+  }
+  CHECK_FALSE(energy_ratio("pc", 1.0, 200) < 1e3);
+}
+
+TEST_CASE("SPH schemes: ImEx reaches second order (kdk, kdk2, symplectic) and is stable at lambda dt = 100", "[integrator][symplectic][imex]") {
+  // Catches: f_I left out of the first kick, the implicit stage at the wrong length or skipped.
+  for (const char* spec : {"kdk", "kdk2", "symplectic"}) {
+    INFO(spec);
+    IntegratorSettings s;
+    s.spec = spec;
+    s.implicit = true;
+    const double e1 = stiff_error(s, 0.02, 20.0), e2 = stiff_error(s, 0.01, 20.0);
+    CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.25));
+    CHECK(stiff_error(s, 0.1, 1000.0, 2.0) < 0.05);
+  }
+  IntegratorSettings verlet;
+  verlet.spec = "verlet";
+  verlet.implicit = true;
+  CHECK(stiff_error(verlet, 0.1, 1000.0, 2.0) < 0.05);
+  verlet.implicit = false;
+  CHECK_FALSE(stiff_error(verlet, 0.1, 1000.0, 2.0) < 1.0);  // explicit: it blows up
+}
+
+TEST_CASE("SPH schemes: saved and restored between steps, they go on to the same bits", "[integrator][symplectic]") {
+  // Catches a checkpoint that misses the reused rate (kdk), the earlier level (verlet), the kept
+  // implicit rate or the step counter behind verlet's forward-Euler steps.
+  for (const char* spec : {"kdk", "kdk2", "symplectic", "verlet"}) {
+    for (double dt : {0.01, 0.0}) {
+      INFO(spec << " dt " << dt);
+      StiffDamping ode;
+      IntegratorSettings s;
+      s.spec = spec;
+      s.fixed_step = dt;
+      s.implicit = true;
+      s.verlet_steps = 7;
+      auto whole = make_integrator(s);
+      std::vector<Real> y = {1.0, 0.0};
+      whole->initialize(ode, 0.0, y.data());
+      whole->advance_to(0.37);
+      const IntegratorState state = whole->save();
+      const IntegratorVectors vectors = whole->save_vectors();
+      std::vector<Real> y_resumed = y;
+      whole->advance_to(1.0);
+      auto resumed = make_integrator(s);
+      resumed->restore(ode, state, vectors, y_resumed.data());
+      resumed->advance_to(1.0);
+      CHECK(y_resumed == y);
+      CHECK(resumed->stats().steps == whole->stats().steps);
+    }
+  }
+}
+
+TEST_CASE("SPH schemes: a system without positions is an input error naming the scheme", "[integrator][symplectic]") {
+  SplitOscillators ode;  // declares no kinematics
+  std::vector<Real> y(4, 0.0);
+  IntegratorSettings s;
+  s.fixed_step = 0.01;
+  for (const char* spec : {"kdk", "kdk2", "symplectic", "verlet"}) {
+    s.spec = spec;
+    CHECK_THROWS_WITH(make_integrator(s)->initialize(ode, 0.0, y.data()), Catch::Contains(spec) && Catch::Contains("positions"));
   }
 }

@@ -1,0 +1,214 @@
+#include "integrators/symplectic.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "integrators/stepping_rules.hpp"
+
+namespace sphfsi {
+
+namespace {
+const char* scheme_name(SymplecticScheme::Kind kind) {
+  switch (kind) {
+    case SymplecticScheme::Kind::kdk: return "kdk";
+    case SymplecticScheme::Kind::kdk2: return "kdk2";
+    case SymplecticScheme::Kind::symplectic: return "symplectic";
+    case SymplecticScheme::Kind::verlet: return "verlet";
+  }
+  return "";
+}
+}  // namespace
+
+SymplecticScheme::SymplecticScheme(Kind kind, const IntegratorSettings& settings)
+    : kind_(kind), fixed_step_(settings.fixed_step), implicit_(settings.implicit), verlet_steps_(settings.verlet_steps) {
+  if (kind_ == Kind::verlet && verlet_steps_ < 1)
+    throw InputError("verlet_steps = " + std::to_string(verlet_steps_) + ": the verlet scheme needs a forward-Euler step every 1 or more steps");
+}
+
+std::string SymplecticScheme::name() const { return scheme_name(kind_); }
+
+std::string SymplecticScheme::notes() const {
+  std::ostringstream out;
+  if (kind_ == Kind::kdk)
+    out << "rates taken at the half-kicked velocities and densities and reused by the next kick: first order in the terms that depend on them";
+  if (kind_ == Kind::kdk2)
+    out << "velocities kicked, positions, densities and stresses drifted with their rates at the half-kicked velocities; forces' velocity terms lagged";
+  if (kind_ == Kind::verlet) out << "a forward-Euler step every " << verlet_steps_ << " steps";
+  if (implicit_) out << (out.tellp() > 0 ? "; " : "") << "ImEx: the system's implicit part by backward Euler over each kick that ends a stage";
+  return out.str();
+}
+
+template <class F> void SymplecticScheme::for_each_position(F f) const {
+  for (std::size_t r = 0; r < kinematics_.positions.size(); ++r) {
+    const std::size_t q = kinematics_.positions[r].begin, v = kinematics_.velocities[r].begin;
+    const std::size_t n = kinematics_.positions[r].end - q;
+#pragma omp parallel for schedule(static) if (worth_a_team(n))
+    for (std::size_t k = 0; k < n; ++k) f(q + k, v + k);
+  }
+}
+
+void SymplecticScheme::start(OdeSystem& system, double t0, Real* y) {
+  system_ = &system;
+  y_ = y;
+  t0_ = t_ = t0;
+  kinematics_ = system.kinematics();
+  const auto& q = kinematics_.positions;
+  const auto& v = kinematics_.velocities;
+  bool paired = !q.empty() && q.size() == v.size();
+  for (std::size_t r = 0; paired && r < q.size(); ++r) paired = q[r].end - q[r].begin == v[r].end - v[r].begin;
+  if (!paired) throw InputError("integrator " + name() + " needs a system whose state has positions and their velocities");
+  if (implicit_ && !system.has_implicit_part()) throw InputError("ImEx " + name() + " needs a system with an implicit part");
+  ComponentRanges fixed = q;  // the components the kick leaves alone
+  if (kind_ == Kind::symplectic) fixed.insert(fixed.end(), kinematics_.densities.begin(), kinematics_.densities.end());
+  std::sort(fixed.begin(), fixed.end(), [](const ComponentRange& a, const ComponentRange& b) { return a.begin < b.begin; });
+  kicked_ = kind_ == Kind::kdk2 ? v : complement(fixed, system.size());
+  drifted_ = complement(kicked_, system.size());
+  rate_.assign(system.size(), 0.0);
+  implicit_rate_.assign(system.size(), 0.0);
+  point_.assign(y, y + system.size());
+  scratch_.assign(system.size(), 0.0);
+}
+
+void SymplecticScheme::evaluate(double t, const Real* y) {
+  if (implicit_) system_->rhs_explicit(t, y, rate_.data());
+  else system_->rhs(t, y, rate_.data());
+  ++stats_.rhs_evaluations;
+}
+
+void SymplecticScheme::add_implicit_rate() {
+  if (implicit_) for_each_component(system_->all_components(), [&](std::size_t k) { rate_[k] += implicit_rate_[k]; });
+}
+
+void SymplecticScheme::initialize(OdeSystem& system, double t0, Real* y) {
+  start(system, t0, y);
+  stats_ = {};
+  fixed_steps_taken_ = 0;
+  // kdk's first kick and verlet's first drift take f_I at y_0.
+  if (implicit_ && kind_ != Kind::symplectic) system.rhs_implicit(t0, y, implicit_rate_.data());
+  if (kind_ == Kind::kdk || kind_ == Kind::kdk2) {
+    evaluate(t0, y);
+    add_implicit_rate();
+  }
+}
+
+void SymplecticScheme::kdk_step(double dt) {
+  const double t = t_ + dt;
+  system_->increment(y_, 0.5 * dt, rate_.data(), y_, kicked_);
+  if (kind_ == Kind::kdk) {
+    for_each_position([&](std::size_t q, std::size_t v) { y_[q] += dt * (y_[v] + rate_[q] - point_[v]); });
+  } else {
+    evaluate(t_ + 0.5 * dt, y_);
+    system_->increment(y_, dt, rate_.data(), y_, drifted_);
+  }
+  std::copy(y_, y_ + system_->size(), point_.begin());
+  evaluate(t, y_);
+  system_->increment(y_, 0.5 * dt, rate_.data(), y_, kicked_);
+  if (implicit_) {
+    implicit_stage(*system_, t, 0.5 * dt, y_, implicit_rate_);
+    add_implicit_rate();
+  }
+  system_->finish_stage(t, y_);
+}
+
+void SymplecticScheme::symplectic_step(double dt) {
+  // The predictor as pc's, into point_ (the midpoint).
+  const double g = 0.5 * dt;
+  system_->increment(y_, g, rate_.data(), point_.data(), system_->all_components());
+  if (implicit_) implicit_stage(*system_, t_ + g, g, point_.data(), implicit_rate_);
+  system_->finish_stage(t_ + g, point_.data());
+  evaluate(t_ + g, point_.data());
+  add_implicit_rate();
+  const Real* half = point_.data();
+  system_->increment(y_, dt, rate_.data(), y_, kicked_);
+  for_each_component(kinematics_.densities, [&](std::size_t k) {
+    const Real e = -dt * rate_[k] / half[k];
+    y_[k] *= (2.0 - e) / (2.0 + e);
+  });
+  for_each_position([&](std::size_t q, std::size_t v) { y_[q] = half[q] + g * (y_[v] + rate_[q] - half[v]); });
+  system_->finish_stage(t_ + dt, y_);
+}
+
+void SymplecticScheme::verlet_step(double dt) {
+  const bool euler = stats_.steps % verlet_steps_ == 0;
+  // From p_{n-1} over both steps: 2 dt at fixed steps, and consistent where the step changes.
+  const double h = euler ? dt : stats_.last_step + dt;
+  std::copy(y_, y_ + system_->size(), scratch_.begin());  // p_n: the next step's p_{n-1}
+  for_each_position([&](std::size_t q, std::size_t v) {
+    y_[q] += dt * rate_[q] + 0.5 * dt * dt * (rate_[v] + implicit_rate_[v]);
+  });
+  system_->increment(euler ? y_ : point_.data(), h, rate_.data(), y_, kicked_);
+  if (implicit_) implicit_stage(*system_, t_ + dt, h, y_, implicit_rate_);
+  point_.swap(scratch_);
+  system_->finish_stage(t_ + dt, y_);
+}
+
+bool SymplecticScheme::advance_to(double t_out, const StopRequest& stop) {
+  while (t_ < t_out) {
+    NextStep next{};
+    try {
+      // kdk and kdk2 reuse the last evaluation; the others take the rate at y_n first.
+      if (kind_ == Kind::symplectic || kind_ == Kind::verlet) evaluate(t_, y_);
+      next = next_step(t_, t_out, t0_, fixed_steps_taken_, fixed_step_, [&] {
+        ++stats_.stability_limited;
+        return system_->max_stable_step(t_, y_);
+      });
+      const double dt = next.t_next - t_;
+      switch (kind_) {
+        case Kind::kdk:
+        case Kind::kdk2: kdk_step(dt); break;
+        case Kind::symplectic: symplectic_step(dt); break;
+        case Kind::verlet: verlet_step(dt); break;
+      }
+      ++stats_.steps;
+      ++stats_.attempts;
+      stats_.last_step = dt;
+    } catch (const DivergenceError& e) {
+      std::ostringstream msg;
+      msg << e.what() << " (" << name() << " step " << stats_.steps + 1 << ", t = " << t_ << " s)";
+      throw DivergenceError(msg.str());
+    }
+    if (next.on_lattice) ++fixed_steps_taken_;
+    t_ = next.t_next;
+    if (t_ < t_out && stop && stop()) return false;
+  }
+  return true;
+}
+
+IntegratorState SymplecticScheme::save() const {
+  IntegratorState s{{"t", t_}, {"t0", t0_}, {"fixed_steps_taken", double(fixed_steps_taken_)}};
+  save_stats(stats_, s);
+  return s;
+}
+
+IntegratorVectors SymplecticScheme::save_vectors() const {
+  IntegratorVectors v;
+  if (kind_ == Kind::kdk || kind_ == Kind::kdk2) v["rate_point"] = point_;
+  if (kind_ == Kind::verlet) v["previous_state"] = point_;
+  if (implicit_ && kind_ != Kind::symplectic) v["implicit_rate"] = implicit_rate_;
+  return v;
+}
+
+void SymplecticScheme::restore(OdeSystem& system, const IntegratorState& s, const IntegratorVectors& vectors, Real* y) {
+  start(system, s.at("t0"), y);
+  t_ = s.at("t");
+  fixed_steps_taken_ = long(s.at("fixed_steps_taken"));
+  stats_ = restore_stats(s);
+  auto vector = [&](const char* name, std::vector<Real>& into) {
+    const auto it = vectors.find(name);
+    if (it == vectors.end() || it->second.size() != system.size())
+      throw InputError(std::string("the checkpoint lacks the ") + this->name() + " integrator's vector '" + name + "'");
+    into = it->second;
+  };
+  if (implicit_ && kind_ != Kind::symplectic) vector("implicit_rate", implicit_rate_);
+  if (kind_ == Kind::verlet) vector("previous_state", point_);
+  if (kind_ == Kind::kdk || kind_ == Kind::kdk2) {
+    // The kick's rate again, where it was taken (the system's state for increment with it).
+    vector("rate_point", point_);
+    const long counted = stats_.rhs_evaluations;
+    evaluate(t_, point_.data());
+    stats_.rhs_evaluations = counted;
+    add_implicit_rate();
+  }
+}
+
+}  // namespace sphfsi

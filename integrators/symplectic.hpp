@@ -1,0 +1,101 @@
+#pragma once
+#include <vector>
+
+#include "integrators/integrator.hpp"
+
+namespace sphfsi {
+
+/// The schemes SPH codes run, over the positions q and the rest p of y (velocities v,
+/// densities rho, stresses S; OdeSystem::kinematics). f_q is a position's rate: its velocity
+/// plus what the system adds (XSPH), written s = f_q - v below.
+///
+/// kdk: leapfrog kick-drift-kick (velocity Verlet), one evaluation a step:
+///   p_{n+1/2} = p_n + dt/2 f_p(n);   q_{n+1} = q_n + dt (v_{n+1/2} + s(n));
+///   f(n+1) = f(q_{n+1}, p_{n+1/2});  p_{n+1} = p_{n+1/2} + dt/2 f_p(n+1).
+/// The rate of step n+1 is taken at the half-kicked p and reused by the next step's first kick.
+/// Second order, symplectic and stable on the imaginary axis up to |lambda dt| < 2 where rates
+/// depend on positions alone; first order in the terms that depend on velocities or densities
+/// (viscosity, XSPH, the continuity equation, the stress rate), which it lags by half a step.
+///
+/// kdk2: the two-evaluation form of the leapfrog, partitioned as the waves of SPH need it: the
+/// velocities v are kicked, everything else Q (positions, densities, stresses) drifts with its
+/// rate taken at the half-kicked velocities:
+///   v_{n+1/2} = v_n + dt/2 f_v(n);   Q_{n+1} = Q_n + dt f_Q(Q_n, v_{n+1/2});
+///   f(n+1) = f(Q_{n+1}, v_{n+1/2});  v_{n+1} = v_{n+1/2} + dt/2 f_v(n+1).
+/// The acoustic and elastic waves of a weakly compressible fluid and a hypoelastic solid run
+/// between v and (rho, S), so kdk, which kicks rho and S with v, is not symplectic for them and
+/// kdk2 is (Stormer-Verlet: stable up to |lambda dt| < 2 on them). The forces' dependence on
+/// velocities is lagged as in kdk; the drifted fields' rates are taken at Q_n, first order in
+/// their dependence on Q (the continuity equation's on positions).
+///
+/// symplectic: DualSPHysics' symplectic position Verlet, two evaluations a step:
+///   q_{n+1/2} = q_n + dt/2 f_q(n);   p_{n+1/2} = p_n + dt/2 f_p(n);
+///   v_{n+1} = v_n + dt f_v(n+1/2), and the stresses alike;
+///   q_{n+1} = q_{n+1/2} + dt/2 (v_{n+1} + s(n+1/2));
+///   rho_{n+1} = rho_n (2 - e) / (2 + e),   e = -dt f_rho(n+1/2) / rho_{n+1/2}.
+/// Second order.
+///
+/// verlet: DualSPHysics' Verlet scheme, one evaluation a step, three time levels:
+///   q_{n+1} = q_n + dt f_q(n) + dt^2/2 f_v(n);   p_{n+1} = p_{n-1} + 2 dt f_p(n),
+/// and every verlet_steps-th step (the first one included) p_{n+1} = p_n + dt f_p(n), which
+/// keeps the two interleaved levels from drifting apart. That step errs by O(dt^2) on the level
+/// it starts; at an even verlet_steps the next one discards that level (second order), at an
+/// odd one it carries on and the errors add up (first order). Where the step changes (dt = auto, a
+/// step shortened to an output time), 2 dt is the last step plus this one (DualSPHysics takes
+/// twice the present step).
+///
+/// Each takes a fixed dt or the system's stability limit at each step's start. The stresses
+/// follow the system's increment (METHOD Eq. 28 where pc uses it), with D and W of the rate the
+/// kick uses. ImEx (implicit = true): the stiff part f_I (velocities alone, its coefficients
+/// from positions) is taken as in pc. kdk: the first kick explicitly with f_I(q_n, v_n), the
+/// last by backward Euler, so a damping f_I = -lambda v multiplies v by
+/// (1 - lambda dt/2) / (1 + lambda dt/2) a step, as in pc; symplectic: as pc, backward Euler over
+/// the predictor, f_I at the midpoint in the corrector; verlet: backward Euler over the kick
+/// from p_{n-1} (2 dt) or p_n (dt).
+class SymplecticScheme final : public Integrator {
+ public:
+  enum class Kind { kdk, kdk2, symplectic, verlet };
+  SymplecticScheme(Kind kind, const IntegratorSettings& settings);
+
+  void initialize(OdeSystem& system, double t0, Real* y) override;
+  bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
+  IntegratorState save() const override;
+  IntegratorVectors save_vectors() const override;
+  void restore(OdeSystem& system, const IntegratorState& state, const IntegratorVectors& vectors, Real* y) override;
+  double time() const override { return t_; }
+  IntegratorStats stats() const override { return stats_; }
+  std::string name() const override;
+  int order() const override { return kind_ == Kind::verlet && verlet_steps_ % 2 == 1 ? 1 : 2; }
+  std::string notes() const override;
+
+ private:
+  void start(OdeSystem& system, double t0, Real* y);  // initialize() without evaluating
+  void kdk_step(double dt);
+  void symplectic_step(double dt);
+  void verlet_step(double dt);
+  /// f or f_E (ImEx) at (t, y) into rate_.
+  void evaluate(double t, const Real* y);
+  /// rate_ += f_I kept from the last implicit stage (ImEx).
+  void add_implicit_rate();
+  /// f(kq, kv) for every position component kq and the component kv of its velocity.
+  template <class F> void for_each_position(F f) const;
+
+  Kind kind_;
+  double fixed_step_;
+  bool implicit_;
+  int verlet_steps_;
+  OdeSystem* system_ = nullptr;
+  Real* y_ = nullptr;
+  double t0_ = 0.0, t_ = 0.0;
+  long fixed_steps_taken_ = 0;
+  OdeSystem::Kinematics kinematics_;
+  // The components the kicks change: kdk, verlet: all but the positions; kdk2: the velocities;
+  // symplectic: all but positions and densities. kdk2's drift changes the others.
+  ComponentRanges kicked_, drifted_;
+  std::vector<Real> rate_, implicit_rate_;
+  // kdk: the point the kick's rate was taken at; symplectic: the midpoint; verlet: p_{n-1}.
+  std::vector<Real> point_, scratch_;
+  IntegratorStats stats_;
+};
+
+}  // namespace sphfsi
