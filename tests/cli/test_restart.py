@@ -137,7 +137,7 @@ class KillAndResume(RunFolders):
     def whole_and_resumed(self, case, integrator, sets, t_end, t_half):
         """The run to t_end, and the same run stopped at t_half and resumed with t_end: their folders."""
         args = ["--integrator", *integrator.split()] + sets
-        tag = integrator.split()[0].replace(":", "-")
+        tag = case + "-" + integrator.split()[0].replace(":", "-")
         reference, out = self.path(tag + "-reference"), self.path(tag + "-resumed")
         self.assertEqual(sphfsi("run", case, *args, "--set", f"t_end={t_end}", "--out", reference).returncode, 0)
         self.assertEqual(sphfsi("run", case, *args, "--set", f"t_end={t_half}", "--out", out).returncode, 0)
@@ -183,7 +183,8 @@ class KillAndResume(RunFolders):
                                   "--set", "checkpoint_interval=0.002"], 0.004, 0.002),
                 ("oscillating-plate", ["--set", "dx=0.004", "--set", "frame_interval=0.01",
                                        "--set", "checkpoint_interval=0.01"], 0.04, 0.02)]:
-            for integrator in ["kdk", "kdk2", "symplectic", "verlet --set verlet_steps=7"]:
+            # kdk (densities and stresses kicked with the velocities) is stable on these at small steps only.
+            for integrator in ["kdk --set dt=auto --set cfl=0.05", "kdk2", "symplectic", "verlet --set verlet_steps=7"]:
                 with self.subTest(case=case, integrator=integrator):
                     reference, out = self.whole_and_resumed(case, integrator, sets + [*QUIET, "--threads", "1"], t_end, t_half)
                     self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
@@ -331,9 +332,9 @@ class Determinism(RunFolders):
 
     def test_the_sph_schemes_do_not_depend_on_the_thread_count(self):
         # Their own loops over positions, densities and the implicit stage, threaded or not.
-        for integrator in ["kdk", "kdk2", "symplectic", "verlet"]:
+        for integrator, steps in [("kdk", ["dt=auto", "cfl=0.1"]), ("kdk2", []), ("symplectic", []), ("verlet", [])]:
             with self.subTest(integrator=integrator):
-                sets = ["--set", f"integrator={integrator}", *CASES["elastic-gate"]]
+                sets = ["--set", f"integrator={integrator}", *CASES["elastic-gate"]] + [a for s in steps for a in ("--set", s)]
                 one, two = self.path(integrator + "-1"), self.path(integrator + "-2")
                 for out, threads in [(one, "1"), (two, "2")]:
                     r = sphfsi("run", "elastic-gate", *sets, *QUIET, "--threads", threads, "--out", out)

@@ -13,7 +13,8 @@ import tempfile
 import unittest
 
 SPHFSI = None
-INTEGRATORS = ["pc", "heun-euler", "bs3", "ark436", "dp5", "verner6", "ark324"]
+INTEGRATORS = ["pc", "kdk", "kdk2", "symplectic", "verlet", "heun-euler", "bs3", "ark436", "dp5", "verner6", "ark324",
+               "ck2n54", "rdpk35"]
 
 
 def study(*args):
