@@ -176,7 +176,7 @@ def refusal(folder):
     """The run's one-line refusal (exit 2, no run.json), or None."""
     try:
         with open(os.path.join(folder, "run.log")) as f:
-            lines = [line for line in f if "sphfsi: error:" in line]
+            lines = [line for line in f if line.startswith("sphfsi:")]
     except OSError:
         return None
     return lines[-1].strip() if lines else None
@@ -216,7 +216,10 @@ def judge(folder):
 
 
 def statistics(folder):
-    r = read_record(folder)
+    try:
+        r = read_record(folder)
+    except OSError:  # a member the run refused: nothing ran
+        r = {}
     s = r.get("integrator", {}).get("statistics", {})
     return {"wall_s": r.get("wall_time_s"), "steps": s.get("steps"), "rhs_evaluations": s.get("rhs_calls_total"),
             "neighbor_builds": r.get("neighbor_list", {}).get("builds"),

@@ -61,6 +61,16 @@ class Study(unittest.TestCase):
             # Fixed steps: the step count is t_end / dt, rounded up to land on the probe times.
             self.assertAlmostEqual(float(r["dt_s"]) * int(r["steps"]) / 0.02, 1.0, delta=0.1)
 
+    def test_a_refused_explicit_member_counts_as_unstable(self):
+        # An explicit table at a fixed step above the barrier's explicit limit is refused by the
+        # run (exit 2, one line, no run.json): the study must judge it, not stop on it.
+        out = os.path.join(self.out, "refused")
+        study("stability", "elastic-gate", "--size", "ci", "--alphas", "1", "--integrators", "bs3",
+              "--no-adaptive", "--max-cfl", "0.2", "--out", out)
+        (row,) = rows(os.path.join(out, "stability.csv"))
+        self.assertEqual(float(row["max_stable_cfl"]), 0.0, row)
+        self.assertEqual(row["failure"], "explicit barrier limit", row)
+
     def test_search_finds_the_limit_and_names_the_failure(self):
         # pc on the undamped plate: stable at small CFL numbers, unstable at some rung below 4,
         # every rung between 0.2 and the first unstable one run and stable.
