@@ -1,7 +1,5 @@
 #include "integrators/predictor_corrector.hpp"
 
-#include "integrators/stepping_rules.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -11,7 +9,7 @@ namespace sphfsi {
 void PredictorCorrector::initialize(OdeSystem& system, double t0, Real* y) {
   system_ = &system;
   y_ = y;
-  t0_ = t_ = t0;
+  lattice_.t0 = t_ = t0;
   rate_.assign(system.size(), 0.0);
   half_.assign(system.size(), 0.0);
   everything_ = system.all_components();
@@ -98,7 +96,8 @@ void PredictorCorrector::step(double dt) {
 }
 
 IntegratorState PredictorCorrector::save() const {
-  IntegratorState s{{"t", t_}, {"t0", t0_}, {"fixed_steps_taken", double(fixed_steps_taken_)}};
+  IntegratorState s{{"t", t_}};
+  lattice_.save(s);
   save_stats(stats_, s);
   return s;
 }
@@ -106,7 +105,7 @@ IntegratorState PredictorCorrector::save() const {
 void PredictorCorrector::restore(OdeSystem& system, const IntegratorState& s, const IntegratorVectors&, Real* y) {
   initialize(system, s.at("t0"), y);
   t_ = s.at("t");
-  fixed_steps_taken_ = long(s.at("fixed_steps_taken"));
+  lattice_.restore(s);
   stats_ = restore_stats(s);
 }
 
@@ -115,7 +114,7 @@ bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
     NextStep next{};
     try {
       evaluate_start();
-      next = next_step(t_, t_out, t0_, fixed_steps_taken_, fixed_step_, [&] {
+      next = lattice_.next(t_, t_out, [&] {
         ++stats_.stability_limited;
         return multirate() ? system_->max_slow_step(t_, y_) : system_->max_stable_step(t_, y_);
       });
@@ -131,7 +130,7 @@ bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
       msg << e.what() << " (pc step " << stats_.steps + 1 << ", t = " << t_ << " s)";
       throw DivergenceError(msg.str());
     }
-    if (next.on_lattice) ++fixed_steps_taken_;
+    lattice_.passed(next);
     t_ = next.t_next;
     if (t_ < t_out && stop && stop()) return false;
   }

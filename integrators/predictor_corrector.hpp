@@ -2,6 +2,7 @@
 #include <vector>
 
 #include "integrators/integrator.hpp"
+#include "integrators/stepping_rules.hpp"
 
 namespace sphfsi {
 
@@ -31,7 +32,9 @@ namespace sphfsi {
 class PredictorCorrector final : public Integrator {
  public:
   explicit PredictorCorrector(double fixed_step, int substeps = 1, bool implicit = false)
-      : fixed_step_(fixed_step), substeps_(substeps), implicit_(implicit) {}
+      : substeps_(substeps), implicit_(implicit) {
+    lattice_.step = fixed_step;
+  }
   void initialize(OdeSystem& system, double t0, Real* y) override;
   bool advance_to(double t_out, const StopRequest& stop = nullptr) override;
   IntegratorState save() const override;
@@ -60,13 +63,12 @@ class PredictorCorrector final : public Integrator {
   /// rate += f_I at the predicted midpoint (ImEx).
   void add_implicit_rate(Real* rate);
 
-  double fixed_step_;
   int substeps_;
   bool implicit_;
+  StepLattice lattice_;
   OdeSystem* system_ = nullptr;
   Real* y_ = nullptr;
-  double t0_ = 0.0, t_ = 0.0;
-  long fixed_steps_taken_ = 0;  // t = t0 + k dt exactly for fixed steps (no drift)
+  double t_ = 0.0;
   std::vector<Real> rate_, half_;
   ComponentRanges everything_;
   // Multi-rate only: the rates of the two parts, and the components the fast part changes

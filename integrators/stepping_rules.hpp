@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "integrators/integrator.hpp"
 #include "src/core/ode_system.hpp"
 
 namespace sphfsi {
@@ -30,6 +31,27 @@ NextStep next_step(double t, double t_out, double t0, long fixed_steps_taken, do
   const double dt = auto_step();
   return {t + dt >= t_out - land * dt ? t_out : t + dt, false};
 }
+
+/// The fixed-step lattice t0 + k dt of a run (no drift over many steps), and where it stands.
+struct StepLattice {
+  double step = 0.0;  // > 0: fixed steps; 0: the caller's auto_step()
+  double t0 = 0.0;
+  long taken = 0;     // lattice points reached
+  template <class AutoStep> NextStep next(double t, double t_out, AutoStep&& auto_step) const {
+    return next_step(t, t_out, t0, taken, step, auto_step);
+  }
+  void passed(const NextStep& next) {
+    if (next.on_lattice) ++taken;
+  }
+  void save(IntegratorState& s) const {
+    s["t0"] = t0;
+    s["fixed_steps_taken"] = double(taken);
+  }
+  void restore(const IntegratorState& s) {
+    t0 = s.at("t0");
+    taken = long(s.at("fixed_steps_taken"));
+  }
+};
 
 /// The implicit stage of the ImEx split: z = a + g f_I(t, z) solved in place (z holds a on
 /// entry, OdeSystem::solve_implicit), and f_I at the solution, (z - a) / g, into

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <sstream>
 
-#include "integrators/stepping_rules.hpp"
 
 namespace sphfsi {
 
@@ -20,7 +19,8 @@ const char* scheme_name(SymplecticScheme::Kind kind) {
 }  // namespace
 
 SymplecticScheme::SymplecticScheme(Kind kind, const IntegratorSettings& settings)
-    : kind_(kind), fixed_step_(settings.fixed_step), implicit_(settings.implicit), verlet_steps_(settings.verlet_steps) {
+    : kind_(kind), implicit_(settings.implicit), verlet_steps_(settings.verlet_steps) {
+  lattice_.step = settings.fixed_step;
   if (kind_ == Kind::verlet && verlet_steps_ < 1)
     throw InputError("verlet_steps = " + std::to_string(verlet_steps_) + ": the verlet scheme needs a forward-Euler step every 1 or more steps");
 }
@@ -50,7 +50,7 @@ template <class F> void SymplecticScheme::for_each_position(F f) const {
 void SymplecticScheme::start(OdeSystem& system, double t0, Real* y) {
   system_ = &system;
   y_ = y;
-  t0_ = t_ = t0;
+  lattice_.t0 = t_ = t0;
   kinematics_ = system.kinematics();
   const auto& q = kinematics_.positions;
   const auto& v = kinematics_.velocities;
@@ -82,7 +82,7 @@ void SymplecticScheme::add_implicit_rate() {
 void SymplecticScheme::initialize(OdeSystem& system, double t0, Real* y) {
   start(system, t0, y);
   stats_ = {};
-  fixed_steps_taken_ = 0;
+  lattice_.taken = 0;
   // kdk's first kick and verlet's first drift take f_I at y_0.
   if (implicit_ && kind_ != Kind::symplectic) system.rhs_implicit(t0, y, implicit_rate_.data());
   if (kind_ == Kind::kdk || kind_ == Kind::kdk2) {
@@ -148,7 +148,7 @@ bool SymplecticScheme::advance_to(double t_out, const StopRequest& stop) {
     try {
       // kdk and kdk2 reuse the last evaluation; the others take the rate at y_n first.
       if (kind_ == Kind::symplectic || kind_ == Kind::verlet) evaluate(t_, y_);
-      next = next_step(t_, t_out, t0_, fixed_steps_taken_, fixed_step_, [&] {
+      next = lattice_.next(t_, t_out, [&] {
         ++stats_.stability_limited;
         return system_->max_stable_step(t_, y_);
       });
@@ -167,7 +167,7 @@ bool SymplecticScheme::advance_to(double t_out, const StopRequest& stop) {
       msg << e.what() << " (" << name() << " step " << stats_.steps + 1 << ", t = " << t_ << " s)";
       throw DivergenceError(msg.str());
     }
-    if (next.on_lattice) ++fixed_steps_taken_;
+    lattice_.passed(next);
     t_ = next.t_next;
     if (t_ < t_out && stop && stop()) return false;
   }
@@ -175,7 +175,8 @@ bool SymplecticScheme::advance_to(double t_out, const StopRequest& stop) {
 }
 
 IntegratorState SymplecticScheme::save() const {
-  IntegratorState s{{"t", t_}, {"t0", t0_}, {"fixed_steps_taken", double(fixed_steps_taken_)}};
+  IntegratorState s{{"t", t_}};
+  lattice_.save(s);
   save_stats(stats_, s);
   return s;
 }
@@ -191,7 +192,7 @@ IntegratorVectors SymplecticScheme::save_vectors() const {
 void SymplecticScheme::restore(OdeSystem& system, const IntegratorState& s, const IntegratorVectors& vectors, Real* y) {
   start(system, s.at("t0"), y);
   t_ = s.at("t");
-  fixed_steps_taken_ = long(s.at("fixed_steps_taken"));
+  lattice_.restore(s);
   stats_ = restore_stats(s);
   auto vector = [&](const char* name, std::vector<Real>& into) {
     const auto it = vectors.find(name);

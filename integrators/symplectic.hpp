@@ -2,6 +2,7 @@
 #include <vector>
 
 #include "integrators/integrator.hpp"
+#include "integrators/stepping_rules.hpp"
 
 namespace sphfsi {
 
@@ -81,13 +82,12 @@ class SymplecticScheme final : public Integrator {
   template <class F> void for_each_position(F f) const;
 
   Kind kind_;
-  double fixed_step_;
   bool implicit_;
   int verlet_steps_;
+  StepLattice lattice_;
   OdeSystem* system_ = nullptr;
   Real* y_ = nullptr;
-  double t0_ = 0.0, t_ = 0.0;
-  long fixed_steps_taken_ = 0;
+  double t_ = 0.0;
   OdeSystem::Kinematics kinematics_;
   // The components the kicks change: kdk, verlet: all but the positions; kdk2: the velocities;
   // symplectic: all but positions and densities. kdk2's drift changes the others.

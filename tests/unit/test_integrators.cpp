@@ -28,6 +28,8 @@ struct Oscillator final : OdeSystem {
   Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
   void component_scales(Real* s) const override { s[0] = 1.0, s[1] = w; }
   Kinematics kinematics() const override { return {{{0, 1}}, {{1, 2}}, {}}; }
+  std::vector<Real> start() const { return {1.0, 0.0}; }
+  double energy(const Real* y) const { return y[0] * y[0] + y[1] * y[1] / (w * w); }
 };
 
 double final_error(const std::string& spec, double dt, double t_end, int verlet_steps = 40) {
@@ -397,22 +399,39 @@ TEST_CASE("ImEx: a name that is not an additive pair is an input error naming it
 
 namespace {
 
-/// The oscillator's energy relative to its start after `periods` periods at w dt = wdt.
-double energy_ratio(const std::string& spec, double wdt, int periods) {
-  Oscillator ode;
+/// An acoustic wave as SPH carries it: the velocity and the density are the wave's partners
+/// (v' = -w rho, rho' = w v), the position only follows (x' = v).
+struct DensityWave final : OdeSystem {
+  double w = 2.0;
+  std::size_t size() const override { return 3; }  // (x, v, rho)
+  void rhs(Real, const Real* y, Real* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -w * y[2];
+    ydot[2] = w * y[1];
+  }
+  Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
+  void component_scales(Real* s) const override { s[0] = s[1] = s[2] = 1.0; }
+  Kinematics kinematics() const override { return {{{0, 1}}, {{1, 2}}, {{2, 3}}}; }
+  std::vector<Real> start() const { return {0.0, 1.0, 0.0}; }
+  double energy(const Real* y) const { return y[1] * y[1] + y[2] * y[2]; }
+};
+
+/// The energy of an oscillating system relative to its start after `periods` periods at
+/// w dt = wdt (infinite where the run diverged).
+template <class Ode> double energy_ratio(const std::string& spec, double wdt, int periods) {
+  Ode ode;
   IntegratorSettings s;
   s.spec = spec;
   s.fixed_step = wdt / ode.w;
   auto integrator = make_integrator(s);
-  std::vector<Real> y = {1.0, 0.0};
+  std::vector<Real> y = ode.start();
   integrator->initialize(ode, 0.0, y.data());
-  const double t_end = periods * 2.0 * M_PI / ode.w;
   try {
-    integrator->advance_to(t_end);
+    integrator->advance_to(periods * 2.0 * M_PI / ode.w);
   } catch (const DivergenceError&) {
     return std::numeric_limits<double>::infinity();
   }
-  const double e = y[0] * y[0] + y[1] * y[1] / (ode.w * ode.w);
+  const double e = ode.energy(y.data());
   return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
 }
 
@@ -437,57 +456,26 @@ TEST_CASE("SPH schemes: the leapfrog schemes keep an undamped wave's energy up t
   for (const char* spec : {"kdk", "kdk2", "symplectic"}) {
     INFO(spec);
     // At w dt = 1.5 the energy oscillates within (1 - (w dt)^2 / 4)^{+-1} of its start.
-    const double e = energy_ratio(spec, 1.5, 200);
+    const double e = energy_ratio<Oscillator>(spec, 1.5, 200);
     CHECK(e > 0.2);
     CHECK(e < 5.0);
-    CHECK_FALSE(energy_ratio(spec, 2.1, 200) < 1e3);  // beyond the limit it grows
+    CHECK_FALSE(energy_ratio<Oscillator>(spec, 2.1, 200) < 1e3);  // beyond the limit it grows
   }
-  CHECK_FALSE(energy_ratio("pc", 1.0, 200) < 1e3);
+  CHECK_FALSE(energy_ratio<Oscillator>("pc", 1.0, 200) < 1e3);
 }
 
-namespace {
 
-/// An acoustic wave as SPH carries it: the velocity and the density are the wave's partners
-/// (v' = -w rho, rho' = w v), the position only follows (x' = v).
-struct DensityWave final : OdeSystem {
-  double w = 2.0;
-  std::size_t size() const override { return 3; }  // (x, v, rho)
-  void rhs(Real, const Real* y, Real* ydot) override {
-    ydot[0] = y[1];
-    ydot[1] = -w * y[2];
-    ydot[2] = w * y[1];
-  }
-  Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
-  void component_scales(Real* s) const override { s[0] = s[1] = s[2] = 1.0; }
-  Kinematics kinematics() const override { return {{{0, 1}}, {{1, 2}}, {{2, 3}}}; }
-};
-
-/// The wave's energy v^2 + rho^2 relative to its start after `periods` periods at w dt = wdt.
-double wave_energy_ratio(const std::string& spec, double wdt, int periods) {
-  DensityWave ode;
-  IntegratorSettings s;
-  s.spec = spec;
-  s.fixed_step = wdt / ode.w;
-  auto integrator = make_integrator(s);
-  std::vector<Real> y = {0.0, 1.0, 0.0};
-  integrator->initialize(ode, 0.0, y.data());
-  integrator->advance_to(periods * 2.0 * M_PI / ode.w);
-  const double e = y[1] * y[1] + y[2] * y[2];
-  return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
-}
-
-}  // namespace
 
 TEST_CASE("SPH schemes: kdk2 keeps a density wave's energy where kdk and pc do not", "[integrator][symplectic]") {
   // The plate's and the dam break's finding in miniature (docs/integrators.md): the leapfrog is
   // symplectic for SPH's waves only if it drifts the density with the position. Catches kdk2
   // kicking densities with the velocities, or drifting them with a rate of the wrong velocity.
-  const double e = wave_energy_ratio("kdk2", 1.5, 200);
+  const double e = energy_ratio<DensityWave>("kdk2", 1.5, 200);
   CHECK(e > 0.2);
   CHECK(e < 5.0);
-  CHECK_FALSE(wave_energy_ratio("kdk2", 2.1, 200) < 1e3);
-  CHECK_FALSE(wave_energy_ratio("kdk", 1.0, 200) < 1e3);
-  CHECK_FALSE(wave_energy_ratio("pc", 1.0, 200) < 1e3);
+  CHECK_FALSE(energy_ratio<DensityWave>("kdk2", 2.1, 200) < 1e3);
+  CHECK_FALSE(energy_ratio<DensityWave>("kdk", 1.0, 200) < 1e3);
+  CHECK_FALSE(energy_ratio<DensityWave>("pc", 1.0, 200) < 1e3);
 }
 
 TEST_CASE("SPH schemes: ImEx reaches second order (kdk, kdk2, symplectic) and is stable at lambda dt = 100", "[integrator][symplectic][imex]") {
