@@ -1,5 +1,5 @@
 // sphfsi: the command line.
-//   sphfsi run CASE|FILE.toml [--out DIR] [--set key=value ...] [--integrator pc|erk:NAME|mri:NAME]
+//   sphfsi run CASE|FILE.toml [--out DIR] [--set key=value ...] [--integrator pc|kdk2|erk:NAME|ark:PAIR|mri:NAME ...]
 //              [--threads N] [--quiet] [--overwrite] [--no-plot]
 //   sphfsi run --resume DIR [--set t_end=...] [--threads N] [--quiet] [--no-plot]
 //   sphfsi sweep CASE|FILE.toml|PRESET [--grid key=v1,v2,...] [--set key=value ...] [--out DIR]
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "output folder (default runs/CASE)");
   run_cmd->add_option("--resume", run.resume_dir, "continue the run in DIR from its last good checkpoint");
   run_cmd->add_option("--set", sets, "override a parameter: key=value (repeatable)")->take_all();
-  run_cmd->add_option("--integrator", run.integrator, "pc, erk:TABLE_NAME or mri:COUPLING");
+  run_cmd->add_option("--integrator", run.integrator, "pc, kdk, kdk2, symplectic, verlet, erk:TABLE_NAME, ark:PAIR or mri:COUPLING");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads")->check(at_least_one);
   run_cmd->add_flag("--quiet", run.quiet, "no progress line or messages");
   run_cmd->add_flag("--overwrite", run.overwrite, "replace a run already in the output folder");
