@@ -34,7 +34,7 @@ using StopRequest = std::function<bool()>;
 /// Settings common to every integrator, from the case parameters.
 struct IntegratorSettings {
   std::string spec = "pc";  // "pc", "kdk", "kdk2", "symplectic", "verlet", "erk:TABLE", "ark:PAIR", "mri:COUPLING"
-  double fixed_step = 0.0;  // > 0: fixed step [s]; 0: CFL limit (pc) or adaptive (erk)
+  double fixed_step = 0.0;  // > 0: fixed step [s]; 0: CFL limit (pc, symplectic.hpp) or adaptive (erk, ark)
   int substeps = 1;         // pc: fast sub-steps per step (multi-rate); 0: from the stability limits
   double rtol = 1e-4;
   double atol = 1e-4;       // times each component's natural scale

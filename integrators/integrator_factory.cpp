@@ -9,10 +9,7 @@ namespace sphfsi {
 std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings) {
   const std::string& spec = settings.spec;
   if (spec == "pc") return std::make_unique<PredictorCorrector>(settings.fixed_step, settings.substeps, settings.implicit);
-  if (spec == "kdk") return std::make_unique<SymplecticScheme>(SymplecticScheme::Kind::kdk, settings);
-  if (spec == "kdk2") return std::make_unique<SymplecticScheme>(SymplecticScheme::Kind::kdk2, settings);
-  if (spec == "symplectic") return std::make_unique<SymplecticScheme>(SymplecticScheme::Kind::symplectic, settings);
-  if (spec == "verlet") return std::make_unique<SymplecticScheme>(SymplecticScheme::Kind::verlet, settings);
+  if (const auto kind = SymplecticScheme::kind_named(spec)) return std::make_unique<SymplecticScheme>(*kind, settings);
   if (settings.implicit) throw InputError("integrator " + spec + " takes no implicit part");
   if (spec.rfind("erk:", 0) == 0) return std::make_unique<ArkodeErk>(spec.substr(4), settings);
   if (spec.rfind("mri:", 0) == 0) return std::make_unique<ArkodeMri>(spec.substr(4), settings);

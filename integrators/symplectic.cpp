@@ -18,6 +18,12 @@ const char* scheme_name(SymplecticScheme::Kind kind) {
 }
 }  // namespace
 
+std::optional<SymplecticScheme::Kind> SymplecticScheme::kind_named(const std::string& name) {
+  for (Kind kind : {Kind::kdk, Kind::kdk2, Kind::symplectic, Kind::verlet})
+    if (name == scheme_name(kind)) return kind;
+  return std::nullopt;
+}
+
 SymplecticScheme::SymplecticScheme(Kind kind, const IntegratorSettings& settings)
     : kind_(kind), implicit_(settings.implicit), verlet_steps_(settings.verlet_steps) {
   lattice_.step = settings.fixed_step;

@@ -1,4 +1,6 @@
 #pragma once
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "integrators/integrator.hpp"
@@ -57,6 +59,8 @@ class SymplecticScheme final : public Integrator {
  public:
   enum class Kind { kdk, kdk2, symplectic, verlet };
   SymplecticScheme(Kind kind, const IntegratorSettings& settings);
+  /// The scheme an integrator name means ("kdk", "kdk2", "symplectic", "verlet"), if any.
+  static std::optional<Kind> kind_named(const std::string& name);
 
   void initialize(OdeSystem& system, double t0, Real* y) override;
   bool advance_to(double t_out, const StopRequest& stop = nullptr) override;

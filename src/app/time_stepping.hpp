@@ -9,6 +9,7 @@
 
 #include "integrators/arkode_mri.hpp"
 #include "integrators/integrator.hpp"
+#include "integrators/symplectic.hpp"
 #include "rhs/barrier_force.hpp"
 #include "src/scene/parameters.hpp"
 #include "src/scene/scene.hpp"
@@ -38,7 +39,7 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
   settings.verlet_steps = int(p.get_integer("verlet_steps"));
   const bool pc = settings.spec == "pc", mri = detail::starts_with(settings.spec, "mri:");
   // The SPH codes' schemes (symplectic.hpp) take the barrier as pc does.
-  const bool sph_scheme = settings.spec == "kdk" || settings.spec == "kdk2" || settings.spec == "symplectic" || settings.spec == "verlet";
+  const bool sph_scheme = SymplecticScheme::kind_named(settings.spec).has_value();
   // ARKStep's pairs and MRIStep's ImEx couplings take the implicit part implicitly, always.
   const bool imex = detail::starts_with(settings.spec, "ark:") || (mri && ArkodeMri::is_imex(settings.spec.substr(4)));
   const bool fluid_and_solid = scene.has_fluid() && scene.has_solid();
