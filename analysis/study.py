@@ -47,6 +47,9 @@ INTEGRATORS = [
     ("kdk2", "kdk2", 2, 2),
     ("symplectic", "symplectic", 2, 2),
     ("verlet", "verlet", 1, 1),
+    # SPHinXsys' dual-criteria time stepping: kdk2's acoustic steps, the pair configuration held
+    # over each advection step (an approximation of f); scenes with fluid only.
+    ("dual", "dual", 2, 2),
     ("heun-euler", "erk:ARKODE_HEUN_EULER_2_1_2", 2, 2),
     ("bs3", "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3", 3, 3),
     ("ark436", "erk:ARKODE_ARK436L2SA_ERK_6_3_4", 4, 6),
@@ -60,6 +63,17 @@ INTEGRATORS = [
     ("ck2n54", "erk:CarpenterKennedy2N54", 4, 5),
     ("rdpk35", "erk:RDPK3SpFSAL35", 3, 5),
 ]
+# The integrators that need a scene with fluid.
+FLUID_ONLY = {"dual"}
+SOLID_CASES = {"oscillating-plate"}
+
+
+def integrators_for(case, subset=""):
+    """INTEGRATORS that run on the case, those of a comma-separated subset of labels if given."""
+    return [i for i in INTEGRATORS if (not subset or i[0] in subset.split(","))
+            and not (case in SOLID_CASES and i[1] in FLUID_ONLY)]
+
+
 # The members with an error controller (dt=auto adaptive); the others' dt=auto is the CFL limit.
 ADAPTIVE = {spec for _, spec, *_ in INTEGRATORS if spec.startswith(("erk:", "ark:")) and spec != "erk:CarpenterKennedy2N54"}
 # Multi-rate integrators for fluid-solid cases, the solid with as many fast steps as its limit needs:
@@ -249,7 +263,7 @@ def pyplot():
 
 def stability(a):
     case, sets, alphas, about = target_settings(a)
-    integrators = [i for i in INTEGRATORS if not a.integrators or i[0] in a.integrators.split(",")]
+    integrators = integrators_for(case, a.integrators)
     record = dry_run(a, case, sets)
     unit = record["unit_cfl_step_s"]
     common = sets + probe_settings(sets)
@@ -408,10 +422,7 @@ def work_precision(a):
     members = {"reference": ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10",
                              f"cfl={a.reference_cfl:g}"]}
     fixed = [float(c) for c in a.fixed_cfls.split(",")]
-    chosen = lambda lab: not a.integrators or lab in a.integrators.split(",")
-    for lab, spec, *_ in INTEGRATORS:
-        if not chosen(lab):
-            continue
+    for lab, spec, *_ in integrators_for(case, a.integrators):
         for c in fixed:
             members[f"{lab}_cfl{c:g}"] = [f"integrator={spec}", f"dt={c * unit:.9g}"]
         if spec in ADAPTIVE and not a.no_adaptive:
@@ -497,7 +508,7 @@ def work_precision(a):
 def alpha(a):
     case, sets, alphas, about = target_settings(a)
     common = sets + probe_settings(sets)
-    chosen = [i for i in INTEGRATORS if i[0] in (a.integrators or "pc,bs3,dp5").split(",")]
+    chosen = integrators_for(case, a.integrators or "pc,bs3,dp5")
     members = {f"{lab}_alpha{al}": [f"integrator={spec}", f"alpha={al}"] for lab, spec, *_ in chosen for al in alphas}
     folders = run_members(a, case, common, members)
     plt = pyplot()

@@ -12,15 +12,16 @@ void declare_common_parameters(Parameters& p) {
   using C = Parameters::Check;
   p.integer("dim", 2, "spatial dimension (2 or 3)");
   p.real("dx", 0.002, "m", "particle spacing", C::positive);
-  p.real_or_auto("dt", std::nullopt, "s", "time step: a number for fixed steps, auto for the CFL limit (pc, kdk, kdk2, symplectic, verlet) or adaptive steps (erk, ark)");
+  p.real_or_auto("dt", std::nullopt, "s", "time step: a number for fixed steps, auto for the CFL limit (pc, kdk, kdk2, symplectic, verlet, dual) or adaptive steps (erk, ark)");
   p.real("t_end", 0.2, "s", "simulated end time", C::positive);
   p.real("frame_interval", 0.01, "s", "time between frames in frames.h5", C::positive);
   p.real("probe_interval", 0.001, "s", "time between rows of probes.csv", C::positive);
   p.real_or_auto("checkpoint_interval", std::nullopt, "s", "simulated time between checkpoints (auto: 10 frame intervals; 0: only at the end)", C::non_negative);
   p.real("checkpoint_minutes", 10.0, "min", "wall-clock time between checkpoints (0: none by the clock)", C::non_negative);
   p.integer("checkpoint_keep", 3, "checkpoints kept in DIR/checkpoints (the newest)");
-  p.text("integrator", "pc", "pc, kdk (leapfrog kick-drift-kick, one evaluation), kdk2 (leapfrog, velocities kicked, the rest drifted; two evaluations), symplectic (DualSPHysics' symplectic position Verlet), verlet (DualSPHysics' Verlet), erk:TABLE_NAME (an ARKode explicit Butcher table), ark:PAIR (ARKode ARKStep ImEx, e.g. ark:ark324: the barrier force implicit) or mri:COUPLING (ARKode MRIStep, fluid slow, solid fast)");
+  p.text("integrator", "pc", "pc, kdk (leapfrog kick-drift-kick, one evaluation), kdk2 (leapfrog, velocities kicked, the rest drifted; two evaluations), symplectic (DualSPHysics' symplectic position Verlet), verlet (DualSPHysics' Verlet), dual (SPHinXsys' dual-criteria time stepping: kdk2 acoustic steps, the pair configuration held over each advection step), erk:TABLE_NAME (an ARKode explicit Butcher table), ark:PAIR (ARKode ARKStep ImEx, e.g. ark:ark324: the barrier force implicit) or mri:COUPLING (ARKode MRIStep, fluid slow, solid fast)");
   p.integer("verlet_steps", 40, "verlet integrator: one forward-Euler step every this many steps", C::positive);
+  p.real("advection_cfl", 0.25, "", "dual integrator: advection step advection_cfl h / max(|v|max, v_ref, nu / h), the pair configuration held over it", C::positive);
   p.integer("substeps", 1, "multi-rate solid sub-steps: pc, per fluid step dt (1: single-rate); mri, per stage interval; 0: as many as the solid's limit at substep_cfl needs (one for the single-rate integrators)", C::non_negative);
   p.real("rtol", 1e-4, "", "relative tolerance of adaptive ERK runs", C::positive);
   p.real("atol", 1e-4, "", "absolute tolerance of adaptive ERK runs, in units of each field's scale (dx, sqrt(g H), rho0)", C::positive);

@@ -18,6 +18,7 @@ struct IntegratorStats {
   long accuracy_limited = 0;   // accepted steps whose size the error controller set
   long rhs_evaluations = 0;    // of the whole system (multi-rate: of its slow part)
   long fast_evaluations = 0;   // of the fast part alone (multi-rate)
+  long advection_steps = 0;    // dual: steps over which the pair configuration was held
   double last_step = 0.0;      // [s]
 };
 
@@ -33,13 +34,14 @@ using StopRequest = std::function<bool()>;
 
 /// Settings common to every integrator, from the case parameters.
 struct IntegratorSettings {
-  std::string spec = "pc";  // "pc", "kdk", "kdk2", "symplectic", "verlet", "erk:TABLE", "ark:PAIR", "mri:COUPLING"
+  std::string spec = "pc";  // "pc", "kdk", "kdk2", "symplectic", "verlet", "dual", "erk:TABLE", "ark:PAIR", "mri:COUPLING"
   double fixed_step = 0.0;  // > 0: fixed step [s]; 0: CFL limit (pc, symplectic.hpp) or adaptive (erk, ark)
   int substeps = 1;         // pc: fast sub-steps per step (multi-rate); 0: from the stability limits
   double rtol = 1e-4;
   double atol = 1e-4;       // times each component's natural scale
   bool implicit = false;    // pc and symplectic.hpp's schemes: the system's implicit part (OdeSystem::solve_implicit)
   int verlet_steps = 40;    // verlet: every this many steps one forward-Euler step
+  double advection_cfl = 0.25;  // dual: the advection step, times OdeSystem::max_advection_step
 };
 
 class Integrator {

@@ -15,7 +15,7 @@ std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings) 
   if (spec.rfind("mri:", 0) == 0) return std::make_unique<ArkodeMri>(spec.substr(4), settings);
   if (spec.rfind("ark:", 0) == 0) return std::make_unique<ArkodeImex>(spec.substr(4), settings);
   throw InputError("unknown integrator '" + spec +
-                   "' (use pc, kdk, kdk2, symplectic, verlet, erk:TABLE_NAME, e.g. erk:ARKODE_DORMAND_PRINCE_7_4_5, ark:PAIR, e.g. ark:ark324, or mri:COUPLING, e.g. mri:ARKODE_MRI_GARK_ERK33a)");
+                   "' (use pc, kdk, kdk2, symplectic, verlet, dual, erk:TABLE_NAME, e.g. erk:ARKODE_DORMAND_PRINCE_7_4_5, ark:PAIR, e.g. ark:ark324, or mri:COUPLING, e.g. mri:ARKODE_MRI_GARK_ERK33a)");
 }
 
 }  // namespace sphfsi

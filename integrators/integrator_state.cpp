@@ -12,6 +12,7 @@ template <class Stats, class F> void for_each_stat(Stats& s, F&& f) {
   f("accuracy_limited", s.accuracy_limited);
   f("rhs_evaluations", s.rhs_evaluations);
   f("fast_evaluations", s.fast_evaluations);
+  f("advection_steps", s.advection_steps);
 }
 }  // namespace
 

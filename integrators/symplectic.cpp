@@ -1,6 +1,7 @@
 #include "integrators/symplectic.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 
@@ -13,22 +14,25 @@ const char* scheme_name(SymplecticScheme::Kind kind) {
     case SymplecticScheme::Kind::kdk2: return "kdk2";
     case SymplecticScheme::Kind::symplectic: return "symplectic";
     case SymplecticScheme::Kind::verlet: return "verlet";
+    case SymplecticScheme::Kind::dual: return "dual";
   }
   return "";
 }
 }  // namespace
 
 std::optional<SymplecticScheme::Kind> SymplecticScheme::kind_named(const std::string& name) {
-  for (Kind kind : {Kind::kdk, Kind::kdk2, Kind::symplectic, Kind::verlet})
+  for (Kind kind : {Kind::kdk, Kind::kdk2, Kind::symplectic, Kind::verlet, Kind::dual})
     if (name == scheme_name(kind)) return kind;
   return std::nullopt;
 }
 
 SymplecticScheme::SymplecticScheme(Kind kind, const IntegratorSettings& settings)
-    : kind_(kind), implicit_(settings.implicit), verlet_steps_(settings.verlet_steps) {
+    : kind_(kind), implicit_(settings.implicit), verlet_steps_(settings.verlet_steps), advection_cfl_(settings.advection_cfl) {
   lattice_.step = settings.fixed_step;
   if (kind_ == Kind::verlet && verlet_steps_ < 1)
     throw InputError("verlet_steps = " + std::to_string(verlet_steps_) + ": the verlet scheme needs a forward-Euler step every 1 or more steps");
+  if (kind_ == Kind::dual && !(advection_cfl_ > 0.0))
+    throw InputError("advection_cfl = " + std::to_string(advection_cfl_) + ": the dual scheme needs advection steps above zero");
 }
 
 std::string SymplecticScheme::name() const { return scheme_name(kind_); }
@@ -40,6 +44,10 @@ std::string SymplecticScheme::notes() const {
   if (kind_ == Kind::kdk2)
     out << "velocities kicked, positions, densities and stresses drifted with their rates at the half-kicked velocities; forces' velocity terms lagged";
   if (kind_ == Kind::verlet) out << "a forward-Euler step every " << verlet_steps_ << " steps";
+  if (kind_ == Kind::dual)
+    out << "kdk2 acoustic steps inside advection steps of " << advection_cfl_
+        << " h / max(|v|, v_ref); the pair configuration (neighbours, kernel values and gradients) held over each "
+           "advection step from its start: an approximation of f";
   if (implicit_) out << (out.tellp() > 0 ? "; " : "") << "ImEx: the system's implicit part by backward Euler over each kick that ends a stage";
   return out.str();
 }
@@ -64,10 +72,12 @@ void SymplecticScheme::start(OdeSystem& system, double t0, Real* y) {
   for (std::size_t r = 0; paired && r < q.size(); ++r) paired = q[r].end - q[r].begin == v[r].end - v[r].begin;
   if (!paired) throw InputError("integrator " + name() + " needs a system whose state has positions and their velocities");
   if (implicit_ && !system.has_implicit_part()) throw InputError("ImEx " + name() + " needs a system with an implicit part");
+  if (kind_ == Kind::dual && !system.can_hold_configuration())
+    throw InputError("integrator dual needs a system that can hold its pair configuration (a scene with fluid)");
   ComponentRanges fixed = q;  // the components the kick leaves alone
   if (kind_ == Kind::symplectic) fixed.insert(fixed.end(), kinematics_.densities.begin(), kinematics_.densities.end());
   std::sort(fixed.begin(), fixed.end(), [](const ComponentRange& a, const ComponentRange& b) { return a.begin < b.begin; });
-  kicked_ = kind_ == Kind::kdk2 ? v : complement(fixed, system.size());
+  kicked_ = kind_ == Kind::kdk2 || kind_ == Kind::dual ? v : complement(fixed, system.size());
   drifted_ = complement(kicked_, system.size());
   rate_.assign(system.size(), 0.0);
   implicit_rate_.assign(system.size(), 0.0);
@@ -91,10 +101,16 @@ void SymplecticScheme::initialize(OdeSystem& system, double t0, Real* y) {
   lattice_.taken = 0;
   // kdk's first kick and verlet's first drift take f_I at y_0.
   if (implicit_ && kind_ != Kind::symplectic) system.rhs_implicit(t0, y, implicit_rate_.data());
-  if (kind_ == Kind::kdk || kind_ == Kind::kdk2) {
+  if (kind_ == Kind::dual) hold_configuration();
+  if (kind_ == Kind::kdk || kind_ == Kind::kdk2 || kind_ == Kind::dual) {
     evaluate(t0, y);
     add_implicit_rate();
   }
+}
+
+void SymplecticScheme::hold_configuration() {
+  system_->hold_configuration(y_);
+  configuration_.assign(y_, y_ + system_->size());
 }
 
 void SymplecticScheme::kdk_step(double dt) {
@@ -150,34 +166,65 @@ void SymplecticScheme::verlet_step(double dt) {
 
 bool SymplecticScheme::advance_to(double t_out, const StopRequest& stop) {
   while (t_ < t_out) {
-    NextStep next{};
     try {
-      // kdk and kdk2 reuse the last evaluation; the others take the rate at y_n first.
-      if (kind_ == Kind::symplectic || kind_ == Kind::verlet) evaluate(t_, y_);
-      next = lattice_.next(t_, t_out, [&] {
-        ++stats_.stability_limited;
-        return system_->max_stable_step(t_, y_);
-      });
-      const double dt = next.t_next - t_;
-      switch (kind_) {
-        case Kind::kdk:
-        case Kind::kdk2: kdk_step(dt); break;
-        case Kind::symplectic: symplectic_step(dt); break;
-        case Kind::verlet: verlet_step(dt); break;
-      }
-      ++stats_.steps;
-      ++stats_.attempts;
-      stats_.last_step = dt;
+      step_to(t_out);
     } catch (const DivergenceError& e) {
       std::ostringstream msg;
       msg << e.what() << " (" << name() << " step " << stats_.steps + 1 << ", t = " << t_ << " s)";
       throw DivergenceError(msg.str());
     }
-    lattice_.passed(next);
-    t_ = next.t_next;
     if (t_ < t_out && stop && stop()) return false;
   }
   return true;
+}
+
+void SymplecticScheme::step_to(double t_out) {
+  if (kind_ != Kind::dual) {
+    acoustic_step(t_out);
+    return;
+  }
+  hold_configuration();
+  const double advection = advection_cfl_ * system_->max_advection_step(t_, y_);
+  // A whole number of acoustic steps, at least one, that fits in the advection step: at the
+  // fixed dt, or planned 1 % below the present limit, so that the limit's drift over the
+  // advection step does not cost a step more (the steps are then made equal to its end).
+  double t_end = t_out;
+  if (lattice_.step > 0.0) {
+    const long steps = std::max(1L, long(advection / lattice_.step + 1e-9));
+    t_end = std::min(t_out, lattice_.t0 + double(lattice_.taken + steps) * lattice_.step);
+  } else {
+    const double limit = 0.99 * system_->max_stable_step(t_, y_);
+    const double planned = advection < limit ? advection : std::floor(advection / limit) * limit;
+    if (t_ + planned < t_out - 1e-9 * planned) t_end = t_ + planned;
+  }
+  while (t_ < t_end) acoustic_step(t_end);
+  ++stats_.advection_steps;
+}
+
+void SymplecticScheme::acoustic_step(double t_end) {
+  // kdk, kdk2 and dual reuse the last evaluation; the others take the rate at y_n first.
+  if (kind_ == Kind::symplectic || kind_ == Kind::verlet) evaluate(t_, y_);
+  const NextStep next = lattice_.next(t_, t_end, [&] {
+    ++stats_.stability_limited;
+    const double limit = system_->max_stable_step(t_, y_);
+    if (kind_ != Kind::dual) return limit;
+    // Equal steps to the advection step's end.
+    const double rest = t_end - t_;
+    return rest / std::ceil(rest / limit - 1e-9);
+  });
+  const double dt = next.t_next - t_;
+  switch (kind_) {
+    case Kind::kdk:
+    case Kind::kdk2:
+    case Kind::dual: kdk_step(dt); break;
+    case Kind::symplectic: symplectic_step(dt); break;
+    case Kind::verlet: verlet_step(dt); break;
+  }
+  ++stats_.steps;
+  ++stats_.attempts;
+  stats_.last_step = dt;
+  lattice_.passed(next);
+  t_ = next.t_next;
 }
 
 IntegratorState SymplecticScheme::save() const {
@@ -189,7 +236,8 @@ IntegratorState SymplecticScheme::save() const {
 
 IntegratorVectors SymplecticScheme::save_vectors() const {
   IntegratorVectors v;
-  if (kind_ == Kind::kdk || kind_ == Kind::kdk2) v["rate_point"] = point_;
+  if (kind_ == Kind::kdk || kind_ == Kind::kdk2 || kind_ == Kind::dual) v["rate_point"] = point_;
+  if (kind_ == Kind::dual) v["configuration"] = configuration_;
   if (kind_ == Kind::verlet) v["previous_state"] = point_;
   if (implicit_ && kind_ != Kind::symplectic) v["implicit_rate"] = implicit_rate_;
   return v;
@@ -208,7 +256,12 @@ void SymplecticScheme::restore(OdeSystem& system, const IntegratorState& s, cons
   };
   if (implicit_ && kind_ != Kind::symplectic) vector("implicit_rate", implicit_rate_);
   if (kind_ == Kind::verlet) vector("previous_state", point_);
-  if (kind_ == Kind::kdk || kind_ == Kind::kdk2) {
+  if (kind_ == Kind::dual) {
+    // The configuration the kick's rate was taken with.
+    vector("configuration", configuration_);
+    system.hold_configuration(configuration_.data());
+  }
+  if (kind_ == Kind::kdk || kind_ == Kind::kdk2 || kind_ == Kind::dual) {
     // The kick's rate again, where it was taken (the system's state for increment with it).
     vector("rate_point", point_);
     const long counted = stats_.rhs_evaluations;

@@ -47,6 +47,15 @@ namespace sphfsi {
 /// step shortened to an output time), 2 dt is the last step plus this one (DualSPHysics takes
 /// twice the present step).
 ///
+/// dual: dual-criteria time stepping (Zhang, Rezavand & Hu 2020, SPHinXsys): advection steps
+/// of advection_cfl times the system's advection step (h over the flow's speed, at least its
+/// reference speed, OdeSystem::max_advection_step), over each of which the system holds its
+/// pair configuration (neighbours, kernel values and gradients) from the step's start; inside
+/// it, acoustic steps of kdk2 at the stability limit (or the fixed dt), as many equal ones as
+/// the advection step needs. The held configuration makes it an approximation of f: the pairs
+/// lag the positions by up to one advection step. With a fixed dt an advection step is the
+/// largest whole number of them, at least one.
+///
 /// Each takes a fixed dt or the system's stability limit at each step's start. The stresses
 /// follow the system's increment (METHOD Eq. 28 where pc uses it), with D and W of the rate the
 /// kick uses. ImEx (implicit = true): the stiff part f_I (velocities alone, its coefficients
@@ -57,9 +66,9 @@ namespace sphfsi {
 /// from p_{n-1} (2 dt) or p_n (dt).
 class SymplecticScheme final : public Integrator {
  public:
-  enum class Kind { kdk, kdk2, symplectic, verlet };
+  enum class Kind { kdk, kdk2, symplectic, verlet, dual };
   SymplecticScheme(Kind kind, const IntegratorSettings& settings);
-  /// The scheme an integrator name means ("kdk", "kdk2", "symplectic", "verlet"), if any.
+  /// The scheme an integrator name means ("kdk", "kdk2", "symplectic", "verlet", "dual"), if any.
   static std::optional<Kind> kind_named(const std::string& name);
 
   void initialize(OdeSystem& system, double t0, Real* y) override;
@@ -75,6 +84,12 @@ class SymplecticScheme final : public Integrator {
 
  private:
   void start(OdeSystem& system, double t0, Real* y);  // initialize() without evaluating
+  /// One step toward t_out (dual: one advection step); DivergenceError names the step and time.
+  void step_to(double t_out);
+  /// One acoustic step toward t_end.
+  void acoustic_step(double t_end);
+  /// dual: holds the system's configuration at y_ (kept for a checkpoint in configuration_).
+  void hold_configuration();
   void kdk_step(double dt);
   void symplectic_step(double dt);
   void verlet_step(double dt);
@@ -88,6 +103,7 @@ class SymplecticScheme final : public Integrator {
   Kind kind_;
   bool implicit_;
   int verlet_steps_;
+  double advection_cfl_;
   StepLattice lattice_;
   OdeSystem* system_ = nullptr;
   Real* y_ = nullptr;
@@ -99,6 +115,7 @@ class SymplecticScheme final : public Integrator {
   std::vector<Real> rate_, implicit_rate_;
   // kdk: the point the kick's rate was taken at; symplectic: the midpoint; verlet: p_{n-1}.
   std::vector<Real> point_, scratch_;
+  std::vector<Real> configuration_;  // dual: the state the configuration is held at
   IntegratorStats stats_;
 };
 

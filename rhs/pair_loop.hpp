@@ -12,9 +12,9 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <ranges>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "rhs/pair_geometry.hpp"
@@ -76,9 +76,13 @@ template <int D> Index pair_balanced_split(const NeighborList<D>& neighbors, Ind
   if (k >= n) return end;  // not the first particle past all pairs: trailing ones may have none
   const Index* first = neighbors.begin(begin);
   const std::ptrdiff_t target = (neighbors.begin(end) - first) * k / n;
-  const auto particles = std::views::iota(begin, end);
-  const auto split = std::ranges::partition_point(particles, [&](Index i) { return neighbors.begin(i) - first < target; });
-  return begin + Index(split - particles.begin());
+  Index lo = begin, hi = end;  // bisection for the first particle with at least `target` pairs before it
+  while (lo < hi) {
+    const Index mid = lo + (hi - lo) / 2;
+    if (neighbors.begin(mid) - first < target) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
 }
 
 /// Whether a term has a pair rate of the general form (interact); others have a PairFlux or
@@ -182,6 +186,67 @@ std::size_t inside_support(Index i, const Index* js, std::ptrdiff_t count, const
   return inside_support_lanes<D, 2>(i, js, count, kernel, f, inside);
 }
 
+/// The stretch [first, last) of i's neighbour list that lies in `from`.
+template <int D> std::pair<const Index*, const Index*> listed_in(Index i, NeighborRange from, const NeighborList<D>& neighbors) {
+  const Index* first = neighbors.begin(i);
+  const Index* last = neighbors.end(i);
+  if (from.begin >= from.end) {
+    last = first;  // no neighbour in range (the solid's sweep after its own pairs): the stores alone
+  } else if (!from.everything() && from.end == std::numeric_limits<Index>::max()) {
+    first = tail_from(first, last, from.begin);
+  } else if (!from.everything()) {
+    first = std::lower_bound(first, last, from.begin);
+    last = std::lower_bound(first, last, from.end);
+  }
+  return {first, last};
+}
+
+/// The pair geometry of a sweep held for the sweeps after it (OdeSystem::hold_configuration):
+/// each particle's neighbours inside the support and the geometry of each pair, at the
+/// positions they were held at. A sweep then takes its pairs from here, with 1 / (rho_i + rho_j)
+/// of its own densities: the positions move on, the pairs do not see it. Each particle's pairs
+/// sit where its listed neighbours start in the list it was held with, so each is written by
+/// the thread that takes the particle, and the sums go in the same order for any thread count.
+template <int D> class HeldPairs {
+ public:
+  bool held() const { return held_; }
+  void release() { held_ = false; }
+  /// Holds the pairs of particles [begin, end) with the listed neighbours span(i) = {first, last}.
+  template <class Smoothing, class Span>
+  void hold(Index begin, Index end, const NeighborList<D>& neighbors, const Smoothing& kernel,
+            const ParticleFields<D>& f, Span span) {
+    begin_ = begin;
+    const Index* base = neighbors.begin(begin);
+    start_.resize(std::size_t(end - begin));
+    count_.resize(std::size_t(end - begin));
+    pairs_.resize(std::size_t(neighbors.begin(end) - base));
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Index i = begin; i < end; ++i) {
+      const auto [first, last] = span(i);
+      thread_local std::vector<NeighborGeom<D>> inside;
+      const std::size_t n = inside_support<D>(i, first, last - first, kernel, f, inside);
+      const std::size_t at = std::size_t(neighbors.begin(i) - base);
+      std::copy_n(inside.begin(), n, pairs_.begin() + std::ptrdiff_t(at));
+      start_[std::size_t(i - begin)] = at;
+      count_[std::size_t(i - begin)] = n;
+    }
+    held_ = true;
+  }
+  /// The held pairs of i (n of them), 1 / (rho_i + rho_j) from f's densities.
+  const NeighborGeom<D>* pairs(Index i, const ParticleFields<D>& f, std::size_t& n) {
+    NeighborGeom<D>* p = pairs_.data() + start_[std::size_t(i - begin_)];
+    n = count_[std::size_t(i - begin_)];
+    for (std::size_t k = 0; k < n; ++k) p[k].g.inv_rho_sum = 1.0 / (f.rho[i] + f.rho[p[k].j]);
+    return p;
+  }
+
+ private:
+  bool held_ = false;
+  Index begin_ = 0;
+  std::vector<std::size_t> start_, count_;
+  std::vector<NeighborGeom<D>> pairs_;
+};
+
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 /// Two loops per particle: the first computes the geometry of every neighbour inside the
 /// support (inside_support); the second applies the terms, whose sums onto i are the only chain
@@ -189,11 +254,12 @@ std::size_t inside_support(Index i, const Index* js, std::ptrdiff_t count, const
 /// (docs/performance.md). A store with start(i, acc) gives the sums their starting values (the
 /// symmetric sweep's pair sums), others start from zero.
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
-// force, out of line per pair).
+// force, out of line per pair). With `held`, the pairs come from there (HeldPairs), not from
+// the list.
 template <int D, class Smoothing, class Store, class... Terms>
-[[gnu::flatten]] void gather_pairs(Index begin, Index end, NeighborRange from, const NeighborList<D>& neighbors,
-                                   const Smoothing& kernel_in, const ParticleFields<D>& f_in, const Store& store,
-                                   const Terms&... terms) {
+[[gnu::flatten]] void gather_pairs_from(HeldPairs<D>* held, Index begin, Index end, NeighborRange from,
+                                        const NeighborList<D>& neighbors, const Smoothing& kernel_in,
+                                        const ParticleFields<D>& f_in, const Store& store, const Terms&... terms) {
   // Local copies: the compiler then knows nothing in the loop writes to them.
   const Smoothing kernel = kernel_in;
   const ParticleFields<D> f = f_in;
@@ -209,25 +275,23 @@ template <int D, class Smoothing, class Store, class... Terms>
 #pragma omp parallel
   schedule.run([&](std::int64_t particle) {
     const Index i = Index(particle);
-    const Index* first = neighbors.begin(i);
-    const Index* last = neighbors.end(i);
-    if (from.begin >= from.end) {
-      last = first;  // no neighbour in range (the solid's sweep after its own pairs): the stores alone
-    } else if (!from.everything() && from.end == std::numeric_limits<Index>::max()) {
-      first = tail_from(first, last, from.begin);
-    } else if (!from.everything()) {
-      first = std::lower_bound(first, last, from.begin);
-      last = std::lower_bound(first, last, from.end);
-    }
     // Grows to the largest neighbour count once per thread, then is reused.
     thread_local std::vector<NeighborGeom<D>> inside;
-    const std::size_t n = inside_support<D>(i, first, last - first, kernel, f, inside);
+    std::size_t n;
+    const NeighborGeom<D>* geom;
+    if (held) {
+      geom = held->pairs(i, f, n);
+    } else {
+      const auto [first, last] = listed_in(i, from, neighbors);
+      n = inside_support<D>(i, first, last - first, kernel, f, inside);
+      geom = inside.data();
+    }
     RateAccumulator<D> acc;
     if constexpr (requires { store.start(i, acc); }) store.start(i, acc);
     // The PairFlux terms' sum is weighed once per pair, then the others add theirs.
     constexpr bool any_flux = (has_pair_flux<D, Terms> || ...);
     for (std::size_t k = 0; k < n; ++k) {
-      const NeighborGeom<D>& ng = inside[k];
+      const NeighborGeom<D>& ng = geom[k];
       if constexpr (any_flux) add_flux_on_i<D>(sum_pair_flux<D>(i, ng.j, ng.g, f, terms...), ng.j, f, acc);
       auto interact = [&](const auto& term) {
         if constexpr (has_interact<D, std::decay_t<decltype(term)>>) term.interact(i, ng.j, ng.g, f, acc);
@@ -241,6 +305,11 @@ template <int D, class Smoothing, class Store, class... Terms>
     store(i, f, acc);
   });
 }
+template <int D, class Smoothing, class Store, class... Terms>
+void gather_pairs(Index begin, Index end, NeighborRange from, const NeighborList<D>& neighbors, const Smoothing& kernel,
+                  const ParticleFields<D>& f, const Store& store, const Terms&... terms) {
+  gather_pairs_from<D>(nullptr, begin, end, from, neighbors, kernel, f, store, terms...);
+}
 
 /// One fused sweep over a range of particles with a fixed set of terms, behind a virtual call
 /// so the right-hand side can hold the passes a scene asked for. Only the neighbours in
@@ -253,6 +322,10 @@ template <int D> struct PairPass {
   Index held_from = std::numeric_limits<Index>::max();
   virtual ~PairPass() = default;
   virtual void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const = 0;
+  /// Holds the pass's pair geometry at f's positions for the runs after it, until release()
+  /// (OdeSystem::hold_configuration). A pass whose pairs never change may ignore it.
+  virtual void hold(const NeighborList<D>& /*neighbors*/, const ParticleFields<D>& /*f*/) {}
+  virtual void release() {}
 };
 
 template <int D, class Smoothing, class Store, class... Terms>
@@ -265,10 +338,17 @@ struct TermsPass final : PairPass<D> {
   TermsPass(Index b, Index e, Smoothing k, Store s, std::tuple<Terms...> t)
       : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {}
 
+  mutable HeldPairs<D> held;
+
   void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const override {
-    std::apply([&](const auto&... t) { gather_pairs<D>(begin, end, this->neighbors, neighbors, kernel, f, store, t...); },
-               terms);
+    std::apply([&](const auto&... t) {
+      gather_pairs_from<D>(held.held() ? &held : nullptr, begin, end, this->neighbors, neighbors, kernel, f, store, t...);
+    }, terms);
   }
+  void hold(const NeighborList<D>& neighbors, const ParticleFields<D>& f) override {
+    held.hold(begin, end, neighbors, kernel, f, [&](Index i) { return listed_in(i, this->neighbors, neighbors); });
+  }
+  void release() override { held.release(); }
 };
 
 /// Builds a pass of type Pass (TermsPass, or SymmetricTermsPass of symmetric_pair_loop.hpp)

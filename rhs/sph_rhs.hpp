@@ -194,6 +194,28 @@ template <int D> class SphRhs final : public OdeSystem {
   long implicit_solves() const { return implicit_solves_; }
   long implicit_iterations() const { return implicit_iterations_; }
 
+  /// The configuration of dual-criteria time stepping: every pair sweep of an evaluation (the
+  /// fluid's, the walls', the solid's and the coupling's; the kernel correction's) takes the
+  /// pairs held at y's positions. The interface normals, the barrier and density summation
+  /// follow the positions. Held for scenes with fluid, whose speed sets the advection step.
+  bool can_hold_configuration() const override { return scene_.has_fluid(); }
+  void hold_configuration(const Real* y) override {
+    release_configuration();
+    unpack(y);
+    if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
+    for_each_sweep([&](PairPass<D>& pass) { pass.hold(neighbors_, fields_); });
+    configuration_held_ = true;
+  }
+  void release_configuration() override {
+    for_each_sweep([](PairPass<D>& pass) { pass.release(); });
+    configuration_held_ = false;
+  }
+  /// StepLimits::advection_step at the fastest particle, with the scene's velocity scale as the
+  /// reference speed.
+  Real max_advection_step(Real, const Real* y) override {
+    return StepLimits::advection_step(min_smoothing_length_, max_speed(y), scene_.velocity_scale, kinematic_viscosity());
+  }
+
   /// The slow part's limit: the fluid's sound speed in place of the solid's waves.
   Real max_slow_step(Real, const Real* y) override {
     return counted(max_step(y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed(), limits_, &bound_));
@@ -282,7 +304,9 @@ template <int D> class SphRhs final : public OdeSystem {
     // Only the solid has moved since the last evaluation when this one is the fast part's.
     const Index moved_begin = fast_part ? layout_.solid_begin : 0;
     unpack(y, moved_begin, fast_part ? layout_.n_moving : layout_.n_total);
-    if (neighbors_.update(position_, layout_.n_moving, moved_begin)) check_clumping();
+    // A held configuration's sweeps do not read the list; the colour normals do.
+    if ((!configuration_held_ || normal_pass_) && neighbors_.update(position_, layout_.n_moving, moved_begin))
+      check_clumping();
     target_.drdt = ydot + layout_.position_offset();
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
@@ -324,12 +348,23 @@ template <int D> class SphRhs final : public OdeSystem {
 
   /// The explicit limits (METHOD §5a) for waves of speed c, from the rates of the last evaluation.
   Real max_step(const Real* y, Real c, const StepLimits& limits, StepLimits::Bound* bound = nullptr) const {
+    return limits.max_step(min_smoothing_length_, c, max_speed(y), a_max_, kinematic_viscosity(), bound);
+  }
+  Real max_speed(const Real* y) const {
     Real v_max = 0.0;
     const Index M = layout_.n_moving;
 #pragma omp parallel for schedule(static) reduction(max : v_max) if (worth_a_team(std::size_t(D * M)))
     for (Index i = 0; i < M; ++i) v_max = std::max(v_max, layout_.velocity(y, i).norm());
-    const Real nu = scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
-    return limits.max_step(min_smoothing_length_, c, v_max, a_max_, nu, bound);
+    return v_max;
+  }
+  Real kinematic_viscosity() const {
+    return scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
+  }
+  /// f(pass) for every pass that sums the terms of an evaluation over pairs.
+  template <class F> void for_each_sweep(F f) {
+    for (const auto& pass : passes_) f(*pass);
+    for (PairPass<D>* pass : {solid_internal_pass_.get(), solid_coupling_pass_.get(), correction_pass_.get()})
+      if (pass) f(*pass);
   }
 
   template <class Kernel> void choose_smoothing() {
@@ -564,6 +599,7 @@ template <int D> class SphRhs final : public OdeSystem {
   Real a_max_ = 0.0;
   StepLimits::Bound bound_ = StepLimits::Bound::sound_speed;  // of the last step asked for
   std::array<long, 3> step_bounds_{};
+  bool configuration_held_ = false;  // hold_configuration()
   Real barrier_inv_step_ = 0.0;  // 1 / dt_b, read by the barrier's terms; 0 while f_E is evaluated
   std::vector<Index> interface_;  // the interface particles, sorted
   ImplicitBarrier<D> barrier_;

@@ -25,6 +25,13 @@ struct StepLimits {
     if (bound) *bound = b;
     return dt;
   }
+
+  /// The step over which particles move by h at most (CFL number 1): h over the largest of the
+  /// fastest particle's speed, a reference speed of the flow (for a flow that starts at rest)
+  /// and the viscous speed nu / h (Zhang, Rezavand & Hu 2020's advection criterion).
+  static Real advection_step(Real h, Real v_max, Real v_ref, Real kinematic_viscosity) {
+    return h / std::max({v_max, v_ref, kinematic_viscosity / h});
+  }
 };
 
 }  // namespace sphfsi

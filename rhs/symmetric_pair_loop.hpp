@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "rhs/pair_loop.hpp"
@@ -136,6 +137,13 @@ template <int D> class Slabs {
   std::vector<Index> last_slab_, block_start_;
 };
 
+/// The pairs i evaluates in a symmetric sweep of particles up to `end`: its neighbours of higher
+/// index (so at least the sweep's first) below end.
+template <int D> std::pair<const Index*, const Index*> evaluated_by(Index i, Index end, const NeighborList<D>& neighbors) {
+  const Index* first = neighbors.higher(i);
+  return {first, tail_from(first, neighbors.end(i), end)};
+}
+
 /// The sums of the terms over every pair of particles [begin, end) inside the support, each
 /// pair once, onto sums[slabs.slot(i)] for both of its particles (set to zero first). Stored in
 /// slab order, so two threads' slabs hold their sums in separate cache lines: in particle order
@@ -143,9 +151,10 @@ template <int D> class Slabs {
 /// threads writing them were slower than one (docs/performance.md, fourteenth round). The terms'
 /// pair rates must have the form of PairFlux, unless a term says it does not act between
 /// particles of one kind. Particles from held_from on evaluate no pairs: a pair of two of them
-/// is skipped, one with a particle below held_from is evaluated by that one as before.
+/// is skipped, one with a particle below held_from is evaluated by that one as before. With
+/// `held`, each particle's pairs come from there (HeldPairs), held with the slabs.
 template <int D, class Smoothing, class... Terms>
-[[gnu::flatten]] void sum_pairs_symmetric(Index begin, Index end, Index held_from, const Slabs<D>& slabs,
+[[gnu::flatten]] void sum_pairs_symmetric(HeldPairs<D>* held, Index begin, Index end, Index held_from, const Slabs<D>& slabs,
                                           const NeighborList<D>& neighbors, const Smoothing& kernel_in,
                                           const ParticleFields<D>& f_in,
                                           PairSumsOf<D, PairFluxOf<D, Terms...>>* sums, const Terms&... terms) {
@@ -198,12 +207,16 @@ template <int D, class Smoothing, class... Terms>
         const Index* const evaluating_end = slabs.begin(k) + evaluating(k);
         for (const Index* member = slabs.begin(k); member != evaluating_end; ++member) {
           const Index i = *member;
-          // The pairs i evaluates: its neighbours of higher index (so at least begin) below end.
-          const Index* first = neighbors.higher(i);
-          const Index* last = tail_from(first, neighbors.end(i), end);
           thread_local std::vector<NeighborGeom<D>> inside;
-          const std::size_t n = inside_support<D>(i, first, last - first, kernel, f, inside);
-          const NeighborGeom<D>* const geom = inside.data();
+          std::size_t n;
+          const NeighborGeom<D>* geom;
+          if (held) {
+            geom = held->pairs(i, f, n);
+          } else {
+            const auto [first, last] = evaluated_by(i, end, neighbors);
+            n = inside_support<D>(i, first, last - first, kernel, f, inside);
+            geom = inside.data();
+          }
           Sums acc;
           for (std::size_t q = 0; q < n; ++q) {
             const NeighborGeom<D>& ng = geom[q];
@@ -246,9 +259,10 @@ struct SymmetricTermsPass final : PairPass<D> {
   Smoothing kernel;
   Store store;
   std::tuple<Terms...> terms;
-  // Scratch of each run, kept for the next.
+  // Scratch of each run, kept for the next; the slabs and pairs held (hold()).
   mutable Slabs<D> slabs;
   mutable std::vector<Sums> sums;
+  mutable HeldPairs<D> held_pairs, held_tail;
 
   SymmetricTermsPass(Index b, Index e, Smoothing k, Store s, std::tuple<Terms...> t)
       : begin(b), end(e), kernel(k), store(s), terms(std::move(t)) {}
@@ -256,15 +270,32 @@ struct SymmetricTermsPass final : PairPass<D> {
   void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const override {
     if (this->neighbors.begin != begin)
       throw std::logic_error("a symmetric pass takes the neighbours of its own range and of those after it");
+    const bool held = held_pairs.held();
+    if (!held) sort_slabs(neighbors, f);
+    sums.resize(std::size_t(end - begin));
+    std::apply([&](const auto&... t) {
+      sum_pairs_symmetric<D>(held ? &held_pairs : nullptr, begin, end, this->held_from, slabs, neighbors, kernel, f,
+                             sums.data(), t...);
+      gather_pairs_from<D>(held ? &held_tail : nullptr, begin, end, tail(), neighbors, kernel, f,
+                           StartFromPairSums<D, Sums, Store>{sums.data(), &slabs, store}, t...);
+    }, terms);
+  }
+  void hold(const NeighborList<D>& neighbors, const ParticleFields<D>& f) override {
+    sort_slabs(neighbors, f);
+    held_pairs.hold(begin, end, neighbors, kernel, f, [&](Index i) { return evaluated_by(i, end, neighbors); });
+    held_tail.hold(begin, end, neighbors, kernel, f, [&](Index i) { return listed_in(i, tail(), neighbors); });
+  }
+  void release() override {
+    held_pairs.release();
+    held_tail.release();
+  }
+
+ private:
+  NeighborRange tail() const { return {end, this->neighbors.end}; }
+  void sort_slabs(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const {
     // Wider than any listed pair now: listed within cutoff + skin, each particle since moved
     // by at most skin / 2.
     slabs.sort(f.r, begin, end, neighbors.cutoff() + 2.0 * neighbors.skin());
-    sums.resize(std::size_t(end - begin));
-    std::apply([&](const auto&... t) {
-      sum_pairs_symmetric<D>(begin, end, this->held_from, slabs, neighbors, kernel, f, sums.data(), t...);
-      gather_pairs<D>(begin, end, NeighborRange{end, this->neighbors.end}, neighbors, kernel, f,
-                      StartFromPairSums<D, Sums, Store>{sums.data(), &slabs, store}, t...);
-    }, terms);
   }
 };
 

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "output folder (default runs/CASE)");
   run_cmd->add_option("--resume", run.resume_dir, "continue the run in DIR from its last good checkpoint");
   run_cmd->add_option("--set", sets, "override a parameter: key=value (repeatable)")->take_all();
-  run_cmd->add_option("--integrator", run.integrator, "pc, kdk, kdk2, symplectic, verlet, erk:TABLE_NAME, ark:PAIR or mri:COUPLING");
+  run_cmd->add_option("--integrator", run.integrator, "pc, kdk, kdk2, symplectic, verlet, dual, erk:TABLE_NAME, ark:PAIR or mri:COUPLING");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads")->check(at_least_one);
   run_cmd->add_flag("--quiet", run.quiet, "no progress line or messages");
   run_cmd->add_flag("--overwrite", run.overwrite, "replace a run already in the output folder");

@@ -166,6 +166,7 @@ nlohmann::json stats_json(const IntegratorStats& s) {
           {"accuracy_limited_steps", s.accuracy_limited},
           {"rhs_evaluations", s.rhs_evaluations},
           {"fast_evaluations", s.fast_evaluations},
+          {"advection_steps", s.advection_steps},
           {"last_step_s", s.last_step}};
 }
 

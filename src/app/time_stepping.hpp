@@ -37,6 +37,7 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
   settings.rtol = p.get_real("rtol");
   settings.atol = p.get_real("atol");
   settings.verlet_steps = int(p.get_integer("verlet_steps"));
+  settings.advection_cfl = p.get_real("advection_cfl");
   const bool pc = settings.spec == "pc", mri = detail::starts_with(settings.spec, "mri:");
   // The SPH codes' schemes (symplectic.hpp) take the barrier as pc does.
   const bool sph_scheme = SymplecticScheme::kind_named(settings.spec).has_value();
@@ -52,7 +53,9 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
                      " (multi-rate) needs the pc or an mri integrator and a scene with fluid and solid");
   settings.substeps = multirate ? int(substeps) : 1;
   if (scene.has(Term::density_summation) && !pc && !sph_scheme)
-    throw InputError("density = summation works with the pc, kdk, kdk2, symplectic and verlet integrators only");
+    throw InputError("density = summation works with the pc, kdk, kdk2, symplectic, verlet and dual integrators only");
+  if (settings.spec == "dual" && !scene.has_fluid())
+    throw InputError("integrator dual needs a scene with fluid: its advection step follows the flow");
 
   make_integrator(settings);  // an unknown name or a setting it cannot take: its own message first
   if (scene.has(Term::barrier_force)) {
@@ -67,6 +70,9 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
     // The pc takes the barrier implicitly at the scene's dt_b; at the stable rule's dt_b the
     // explicit form is stable and is kept, so earlier runs reproduce.
     settings.implicit = (pc || sph_scheme) && !o.barrier_step_from_run;
+    // The explicit barrier acts on the pairs' distances, which dual holds over an advection step.
+    if (settings.spec == "dual" && !settings.implicit)
+      throw InputError("integrator dual takes the barrier force implicitly: barrier_dt = stable (the explicit barrier) is refused");
     // An explicit step above dt_b / gain reverses approaching pairs and grows (docs/validation.md).
     const bool fixed_explicit = !settings.implicit && !imex && (settings.fixed_step > 0.0 || mri);
     if (fixed_explicit && step * gain > o.barrier_step * (1.0 + 1e-9))

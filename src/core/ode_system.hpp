@@ -104,6 +104,18 @@ class OdeSystem {
   };
   virtual Kinematics kinematics() const { return {}; }
 
+  /// For dual-criteria time stepping: hold_configuration(y) computes the pair configuration
+  /// (which neighbours interact, their kernel values and gradients) at y's positions once, and
+  /// the evaluations after it take their pairs from there, with their own velocities, densities
+  /// and stresses, until release_configuration(). The positions move on and the pair sums do
+  /// not see it: an approximation of f, close over a step short against h / |v|, which
+  /// max_advection_step() gives at CFL number 1 (from the rates of the most recent rhs() call).
+  /// Systems that cannot leave can_hold_configuration() false.
+  virtual bool can_hold_configuration() const { return false; }
+  virtual void hold_configuration(const Real* /*y*/) { throw std::logic_error("no configuration to hold"); }
+  virtual void release_configuration() {}
+  virtual Real max_advection_step(Real /*t*/, const Real* /*y*/) { throw std::logic_error("no advection step"); }
+
   /// Hooks for the predictor-corrector and the schemes above. y_out = y0 + dt * rate on the
   /// components in `part` (the others of y_out are left as they are), where the system may
   /// apply a semi-implicit update to some fields (METHOD Eq. 28) ...

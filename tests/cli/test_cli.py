@@ -81,6 +81,12 @@ class BadInput(unittest.TestCase):
                                 "substeps = 3")
         self.assert_input_error(run("run", "dam-break", "--integrator", "erk:CarpenterKennedy2N54", *self.out()),
                                 "CarpenterKennedy2N54", "fixed dt")
+        # dual's advection step follows the flow, and it holds the pairs the explicit barrier acts on.
+        self.assert_input_error(run("run", "oscillating-plate", "--integrator", "dual", *self.out()), "dual", "fluid")
+        self.assert_input_error(run("run", "elastic-gate", "--integrator", "dual", "--set", "barrier_dt=stable", *self.out()),
+                                "dual", "barrier_dt = stable")
+        self.assert_input_error(run("run", "dam-break", "--integrator", "dual", "--set", "advection_cfl=0", *self.out()),
+                                "advection_cfl")
 
     def test_mri_settings(self):
         mri = ["--integrator", "mri:ARKODE_MRI_GARK_ERK33a"]

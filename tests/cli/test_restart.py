@@ -175,16 +175,18 @@ class KillAndResume(RunFolders):
 
 
     def test_the_sph_schemes_resume_bit_identical(self):
-        # kdk's reused rate and verlet's earlier level are kept in the checkpoint beside y; the
-        # gate has the implicit barrier and the solid's Eq. 28 stress update, the plate the
-        # artificial stress. A scheme that saved y alone would resume a different run.
+        # kdk's reused rate, verlet's earlier level and dual's held configuration are kept in the
+        # checkpoint beside y; the gate has the implicit barrier and the solid's Eq. 28 stress
+        # update, the plate the artificial stress. A scheme that saved y alone would resume a
+        # different run. dual needs fluid: the gate only.
         for case, sets, t_end, t_half in [
                 ("elastic-gate", ["--set", "dx=0.0025", "--set", "dx_solid=0.00125", "--set", "frame_interval=0.001",
                                   "--set", "checkpoint_interval=0.002"], 0.004, 0.002),
                 ("oscillating-plate", ["--set", "dx=0.004", "--set", "frame_interval=0.01",
                                        "--set", "checkpoint_interval=0.01"], 0.04, 0.02)]:
             # kdk (densities and stresses kicked with the velocities) is stable on these at small steps only.
-            for integrator in ["kdk --set dt=auto --set cfl=0.05", "kdk2", "symplectic", "verlet --set verlet_steps=7"]:
+            for integrator in ["kdk --set dt=auto --set cfl=0.05", "kdk2", "symplectic", "verlet --set verlet_steps=7",
+                               "dual --set dt=auto --set cfl=1"][:5 if case == "elastic-gate" else 4]:
                 with self.subTest(case=case, integrator=integrator):
                     reference, out = self.whole_and_resumed(case, integrator, sets + [*QUIET, "--threads", "1"], t_end, t_half)
                     self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
@@ -332,7 +334,8 @@ class Determinism(RunFolders):
 
     def test_the_sph_schemes_do_not_depend_on_the_thread_count(self):
         # Their own loops over positions, densities and the implicit stage, threaded or not.
-        for integrator, steps in [("kdk", ["dt=auto", "cfl=0.1"]), ("kdk2", []), ("symplectic", []), ("verlet", [])]:
+        for integrator, steps in [("kdk", ["dt=auto", "cfl=0.1"]), ("kdk2", []), ("symplectic", []), ("verlet", []),
+                                  ("dual", ["dt=auto", "cfl=1"])]:
             with self.subTest(integrator=integrator):
                 sets = ["--set", f"integrator={integrator}", *CASES["elastic-gate"]] + [a for s in steps for a in ("--set", s)]
                 one, two = self.path(integrator + "-1"), self.path(integrator + "-2")

@@ -360,3 +360,49 @@ TEST_CASE("the implicit barrier holds clamped particles and leaves separating pa
   for (Index i = 0; i < s.solid_begin; ++i) slowed = std::max(slowed, 0.3 - L.velocity(z.data(), i)[0]);
   CHECK(slowed > 0.29);  // the face's neighbours nearly stopped (an approach rate of ~1e-3 of 0.3 m/s left)
 }
+
+TEST_CASE("a held configuration: the rates of the held positions with the present fields, until released", "[fsi][dual]") {
+  // Catches a sweep that does not take the held pairs (a pass left out, the tail of the fluid's
+  // symmetric sweep, the solid's or the coupling's), held pairs that keep the densities of the
+  // hold, and a release that keeps them. No barrier and no gravity: the rates then depend on the
+  // positions through the pairs alone, so held rates at moved positions are the rates at the
+  // held ones.
+  const Scene<2> s = fluid_beside_solid(17, false, false);
+  SphRhs<2> rhs(s), fresh(s);
+  REQUIRE(rhs.can_hold_configuration());
+  const std::size_t n = rhs.size();
+  const auto& L = rhs.layout();
+  std::vector<Real> y(n), held(n), free(n);
+  rhs.initial_state(y.data());
+  for (Index i = s.solid_begin; i < s.n_moving; ++i)
+    for (int c = 0; c < sym_components<2>; ++c) L.stress(y.data(), i)[c] = 1e4 * (c + 1);
+  auto close = [&](const std::vector<Real>& a, const std::vector<Real>& b) {
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(a[k] - b[k])), scale = std::max(scale, std::abs(b[k]));
+    return worst <= 1e-12 * scale;
+  };
+  rhs.hold_configuration(y.data());
+  // The present velocities, densities and stresses, the held positions.
+  std::vector<Real> changed = y;
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (Index i = 0; i < s.n_moving; ++i) {
+    L.velocity(changed.data(), i) *= 1.5;
+    L.density(changed.data(), i) *= 1.0 + 0.002 * u(gen);
+  }
+  for (Index i = s.solid_begin; i < s.n_moving; ++i) L.stress(changed.data(), i)[0] *= 2.0;
+  rhs.rhs(0.0, changed.data(), held.data());
+  fresh.rhs(0.0, changed.data(), free.data());
+  CHECK(close(held, free));
+  // Moved: the held pairs do not see it.
+  std::vector<Real> moved = changed, moved_free(n);
+  for (Index i = 0; i < s.n_moving; ++i) L.position(moved.data(), i) += Vec<2>(0.05 * DX * u(gen), 0.05 * DX * u(gen));
+  rhs.rhs(0.0, moved.data(), held.data());
+  fresh.rhs(0.0, moved.data(), moved_free.data());
+  // The position rates are the velocities plus XSPH, whose pairs are held too.
+  CHECK(close(held, free));
+  CHECK_FALSE(close(held, moved_free));
+  rhs.release_configuration();
+  rhs.rhs(0.0, moved.data(), held.data());
+  CHECK(close(held, moved_free));
+}

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <utility>
 
@@ -535,4 +536,106 @@ TEST_CASE("SPH schemes: a system without positions is an input error naming the 
     s.spec = spec;
     CHECK_THROWS_WITH(make_integrator(s)->initialize(ode, 0.0, y.data()), Catch::Contains(spec) && Catch::Contains("positions"));
   }
+}
+
+namespace {
+
+/// An anharmonic oscillator x'' = -w^2 x (1 + eps c^2) whose configuration is c: x itself, or
+/// the x it was held at (hold_configuration), as SPH's pairs held at their positions.
+struct HeldOscillator final : OdeSystem {
+  double w = 2.0, eps = 0.5, advection = 0.2;
+  std::optional<double> held;
+  std::size_t size() const override { return 2; }
+  void rhs(Real, const Real* y, Real* ydot) override {
+    const double c = held ? *held : y[0];
+    ydot[0] = y[1];
+    ydot[1] = -w * w * y[0] * (1.0 + eps * c * c);
+  }
+  Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
+  void component_scales(Real* s) const override { s[0] = 1.0, s[1] = w; }
+  Kinematics kinematics() const override { return {{{0, 1}}, {{1, 2}}, {}}; }
+  bool can_hold_configuration() const override { return true; }
+  void hold_configuration(const Real* y) override { held = y[0]; }
+  void release_configuration() override { held.reset(); }
+  Real max_advection_step(Real, const Real*) override { return advection; }
+};
+
+std::vector<Real> held_run(const std::string& spec, double eps, double dt, double advection, double t_end,
+                           IntegratorStats* stats = nullptr) {
+  HeldOscillator ode;
+  ode.eps = eps;
+  ode.advection = advection;
+  IntegratorSettings s;
+  s.spec = spec;
+  s.fixed_step = dt;
+  auto integrator = make_integrator(s);
+  std::vector<Real> y = {1.0, 0.0};
+  integrator->initialize(ode, 0.0, y.data());
+  for (double t : {0.3 * t_end, t_end}) integrator->advance_to(t);
+  if (stats) *stats = integrator->stats();
+  return y;
+}
+
+}  // namespace
+
+TEST_CASE("dual: kdk2's acoustic steps inside advection steps, the configuration held over each", "[integrator][symplectic][dual]") {
+  // Where the configuration does not matter, dual is kdk2 step for step: catches acoustic steps
+  // that kick or drift otherwise than kdk2, or that miss the lattice.
+  IntegratorStats stats;
+  CHECK(held_run("dual", 0.0, 0.01, 0.2, 1.0, &stats) == held_run("kdk2", 0.0, 0.01, 0.2, 1.0));
+  // advection_cfl 0.25 of 0.2 s: advection steps of 5 acoustic steps, 6 to the output time 0.3.
+  CHECK(stats.steps == 100);
+  CHECK(stats.advection_steps == 20);
+  CHECK(stats.rhs_evaluations == 201);  // kdk2's two a step, and the first
+  // With dt = auto, as many equal acoustic steps as the limit 0.25 s needs: one a step here.
+  held_run("dual", 0.0, 0.0, 0.2, 1.0, &stats);
+  CHECK(stats.steps == 20);
+  // Where it does, the held configuration lags the positions by up to one advection step: first
+  // order in the advection step, against the converged f (kdk2 at the same acoustic step).
+  // Catches a configuration not held (second order, and the error of kdk2 alone) or held from
+  // a later point than the step's start.
+  const std::vector<Real> exact = held_run("kdk2", 0.5, 0.0005, 0.2, 2.0);
+  auto error = [&](double advection) {
+    const std::vector<Real> y = held_run("dual", 0.5, 0.0005, advection, 2.0);
+    return std::hypot(y[0] - exact[0], (y[1] - exact[1]) / 2.0);
+  };
+  const double e1 = error(0.2), e2 = error(0.1);
+  CHECK(e1 > 20.0 * error(1e-6));  // held over each acoustic step alone
+  CHECK(std::log2(e1 / e2) == Approx(1.0).margin(0.3));
+}
+
+TEST_CASE("dual: saved and restored between steps, it goes on to the same bits", "[integrator][symplectic][dual]") {
+  // Catches a checkpoint without the held configuration: the restored rate would be taken with
+  // a configuration of the restored state.
+  for (double dt : {0.01, 0.0}) {
+    INFO("dt " << dt);
+    HeldOscillator ode;
+    IntegratorSettings s;
+    s.spec = "dual";
+    s.fixed_step = dt;
+    auto whole = make_integrator(s);
+    std::vector<Real> y = {1.0, 0.0};
+    whole->initialize(ode, 0.0, y.data());
+    whole->advance_to(0.37);
+    const IntegratorState state = whole->save();
+    const IntegratorVectors vectors = whole->save_vectors();
+    std::vector<Real> y_resumed = y;
+    whole->advance_to(1.0);
+    HeldOscillator other;
+    auto resumed = make_integrator(s);
+    resumed->restore(other, state, vectors, y_resumed.data());
+    resumed->advance_to(1.0);
+    CHECK(y_resumed == y);
+    CHECK(resumed->stats().steps == whole->stats().steps);
+  }
+}
+
+TEST_CASE("dual: a system that cannot hold its configuration, or no advection step, is an input error", "[integrator][symplectic][dual]") {
+  Oscillator ode;
+  std::vector<Real> y = ode.start();
+  IntegratorSettings s;
+  s.spec = "dual";
+  CHECK_THROWS_WITH(make_integrator(s)->initialize(ode, 0.0, y.data()), Catch::Contains("dual") && Catch::Contains("configuration"));
+  s.advection_cfl = 0.0;
+  CHECK_THROWS_WITH(make_integrator(s), Catch::Contains("advection_cfl"));
 }
