@@ -194,10 +194,12 @@ template <int D> class SphRhs final : public OdeSystem {
   long implicit_solves() const { return implicit_solves_; }
   long implicit_iterations() const { return implicit_iterations_; }
 
-  /// The configuration of dual-criteria time stepping: every pair sweep of an evaluation (the
-  /// fluid's, the walls', the solid's and the coupling's; the kernel correction's) takes the
-  /// pairs held at y's positions. The interface normals, the barrier and density summation
-  /// follow the positions. Held for scenes with fluid, whose speed sets the advection step.
+  /// The configuration of dual-criteria time stepping: the fluid's, the walls' and the solid's
+  /// coupling sweeps take the pairs held at y's positions. The solid's own sweep (and its
+  /// kernel correction), the interface normals, the barrier and density summation follow the
+  /// positions: an updated-Lagrangian solid held over an advection step lost gate particles
+  /// through the floor at t = 0.04 s (docs/integrators.md). Held for scenes with fluid, whose
+  /// speed sets the advection step.
   bool can_hold_configuration() const override { return scene_.has_fluid(); }
   void hold_configuration(const Real* y) override {
     release_configuration();
@@ -360,11 +362,11 @@ template <int D> class SphRhs final : public OdeSystem {
   Real kinematic_viscosity() const {
     return scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
   }
-  /// f(pass) for every pass that sums the terms of an evaluation over pairs.
+  /// f(pass) for every pass a held configuration holds: the fluid's, the walls' and the solid's
+  /// coupling to the fluid.
   template <class F> void for_each_sweep(F f) {
     for (const auto& pass : passes_) f(*pass);
-    for (PairPass<D>* pass : {solid_internal_pass_.get(), solid_coupling_pass_.get(), correction_pass_.get()})
-      if (pass) f(*pass);
+    if (solid_coupling_pass_) f(*solid_coupling_pass_);
   }
 
   template <class Kernel> void choose_smoothing() {

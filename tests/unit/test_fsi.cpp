@@ -361,18 +361,19 @@ TEST_CASE("the implicit barrier holds clamped particles and leaves separating pa
   CHECK(slowed > 0.29);  // the face's neighbours nearly stopped (an approach rate of ~1e-3 of 0.3 m/s left)
 }
 
-TEST_CASE("a held configuration: the rates of the held positions with the present fields, until released", "[fsi][dual]") {
-  // Catches a sweep that does not take the held pairs (a pass left out, the tail of the fluid's
-  // symmetric sweep, the solid's or the coupling's), held pairs that keep the densities of the
-  // hold, and a release that keeps them. No barrier and no gravity: the rates then depend on the
-  // positions through the pairs alone, so held rates at moved positions are the rates at the
-  // held ones.
+TEST_CASE("a held configuration: the fluid's and the coupling's rates of the held positions, until released", "[fsi][dual]") {
+  // Catches a sweep that does not take the held pairs (the fluid's symmetric sweep or its tail,
+  // the coupling), held pairs that keep the densities of the hold, the solid's own sweep held
+  // (it follows the positions), and a release that keeps them. No barrier and no gravity: the
+  // rates then depend on the positions through the pairs alone, so the held rates at moved
+  // positions are the slow part's at the held ones plus the fast part's (the solid's own
+  // sweep) at the moved ones.
   const Scene<2> s = fluid_beside_solid(17, false, false);
   SphRhs<2> rhs(s), fresh(s);
   REQUIRE(rhs.can_hold_configuration());
   const std::size_t n = rhs.size();
   const auto& L = rhs.layout();
-  std::vector<Real> y(n), held(n), free(n);
+  std::vector<Real> y(n), held(n), free(n), slow(n), fast(n);
   rhs.initial_state(y.data());
   for (Index i = s.solid_begin; i < s.n_moving; ++i)
     for (int c = 0; c < sym_components<2>; ++c) L.stress(y.data(), i)[c] = 1e4 * (c + 1);
@@ -394,13 +395,15 @@ TEST_CASE("a held configuration: the rates of the held positions with the presen
   rhs.rhs(0.0, changed.data(), held.data());
   fresh.rhs(0.0, changed.data(), free.data());
   CHECK(close(held, free));
-  // Moved: the held pairs do not see it.
-  std::vector<Real> moved = changed, moved_free(n);
+  // Moved: the held pairs do not see it, the solid's own sweep does.
+  std::vector<Real> moved = changed, moved_free(n), expected(n);
   for (Index i = 0; i < s.n_moving; ++i) L.position(moved.data(), i) += Vec<2>(0.05 * DX * u(gen), 0.05 * DX * u(gen));
   rhs.rhs(0.0, moved.data(), held.data());
   fresh.rhs(0.0, moved.data(), moved_free.data());
-  // The position rates are the velocities plus XSPH, whose pairs are held too.
-  CHECK(close(held, free));
+  fresh.rhs_slow(0.0, changed.data(), slow.data());
+  fresh.rhs_fast(0.0, moved.data(), fast.data());
+  for (std::size_t k = 0; k < n; ++k) expected[k] = slow[k] + fast[k];
+  CHECK(close(held, expected));
   CHECK_FALSE(close(held, moved_free));
   rhs.release_configuration();
   rhs.rhs(0.0, moved.data(), held.data());
