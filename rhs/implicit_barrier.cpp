@@ -1,6 +1,8 @@
 #include "rhs/implicit_barrier.hpp"
 
 #include <Eigen/SparseCholesky>
+#include <tuple>
+#include <utility>
 
 namespace sphfsi {
 
@@ -11,6 +13,9 @@ template <int D> struct ImplicitBarrier<D>::Workspace {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<Real, Eigen::ColMajor, Index>> solver;
 
   std::vector<Index> diagonal, blocks;  // offsets into the matrix's values
+  // The pairs (solid, fluid, whether the solid moves) the pattern was built for, and their unknowns.
+  std::vector<std::tuple<Index, Index, bool>> pattern;
+  std::vector<std::pair<Index, Index>> unknowns;
   std::vector<std::pair<Index, Index>> last_pairs;  // (solid, fluid) of the last solve's pairs
   std::vector<char> last_active;                    // which acted at its solution
 
@@ -42,39 +47,28 @@ template <int D> void ImplicitBarrier<D>::number_unknowns() {
 
 template <int D> int ImplicitBarrier<D>::solve(const StateLayout<D>& L, Real gamma, Real* z, int max_iterations) {
   if (pairs_.empty() || gamma == 0.0) return 0;
-  number_unknowns();
   Workspace& w = *work_;
+  // The numbering, the pattern, its analysis and where each value sits depend on the pairs
+  // alone: built again only when they have changed since the last solve (between most steps
+  // they have not), the same bits either way.
+  auto key = [](const Pair& p) { return std::tuple<Index, Index, bool>(p.solid, p.fluid, p.mass_ratio != 0.0); };
+  bool same_pairs = w.pattern.size() == pairs_.size();
+  for (std::size_t q = 0; same_pairs && q < pairs_.size(); ++q) same_pairs = w.pattern[q] == key(pairs_[q]);
+  if (same_pairs) {
+    for (std::size_t q = 0; q < pairs_.size(); ++q) std::tie(pairs_[q].unknown_fluid, pairs_[q].unknown_solid) = w.unknowns[q];
+  } else {
+    build_pattern();
+    w.pattern.clear();
+    w.unknowns.clear();
+    for (const Pair& p : pairs_) {
+      w.pattern.push_back(key(p));
+      w.unknowns.emplace_back(p.unknown_fluid, p.unknown_solid);
+    }
+  }
   const Index n = Index(slot_.size());
   w.a.resize(D * n);
   w.rhs.resize(D * n);
   for (Index k = 0; k < n; ++k) w.a.template segment<D>(D * k) = L.velocity(z, slot_[k]);
-  // The matrix's pattern holds every pair's blocks, so that it is analysed once; an iteration
-  // writes its values (zero for the pairs not taken as approaching) and factorises.
-  w.triplets.clear();
-  for (Index k = 0; k < D * n; ++k) w.triplets.emplace_back(k, k, 0.0);
-  for (const Pair& p : pairs_)
-    for (Index r : {p.unknown_fluid, p.unknown_solid})
-      for (Index c : {p.unknown_fluid, p.unknown_solid})
-        if (r >= 0 && c >= 0)
-          for (int dr = 0; dr < D; ++dr)
-            for (int dc = 0; dc < D; ++dc) w.triplets.emplace_back(D * r + dr, D * c + dc, 0.0);
-  w.matrix.resize(D * n, D * n);
-  w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
-  w.solver.analyzePattern(w.matrix);
-  // Where each unknown's diagonal and each pair's four blocks sit among the matrix's values.
-  w.diagonal.resize(std::size_t(D * n));
-  for (Index k = 0; k < D * n; ++k) w.diagonal[std::size_t(k)] = w.offset(k, k);
-  w.blocks.assign(pairs_.size() * 4 * D * D, -1);
-  for (std::size_t q = 0; q < pairs_.size(); ++q) {
-    const Pair& p = pairs_[q];
-    const Index ends[4][2] = {{p.unknown_fluid, p.unknown_fluid}, {p.unknown_solid, p.unknown_solid},
-                              {p.unknown_fluid, p.unknown_solid}, {p.unknown_solid, p.unknown_fluid}};
-    for (int e = 0; e < 4; ++e)
-      if (ends[e][0] >= 0 && ends[e][1] >= 0)
-        for (int c = 0; c < D; ++c)
-          for (int r = 0; r < D; ++r)
-            w.blocks[((q * 4 + std::size_t(e)) * D + std::size_t(c)) * D + std::size_t(r)] = w.offset(D * ends[e][0] + r, D * ends[e][1] + c);
-  }
   // The first guess: the pairs that acted at the last solve's solution, where they were there;
   // the others by their approach at a.
   active_.assign(pairs_.size(), 0);
@@ -132,6 +126,39 @@ template <int D> int ImplicitBarrier<D>::solve(const StateLayout<D>& L, Real gam
   throw DivergenceError("the implicit barrier's velocity update found no consistent set of approaching pairs in " +
                         std::to_string(max_iterations) + " iterations over " + std::to_string(pairs_.size()) +
                         " interface pairs");
+}
+
+template <int D> void ImplicitBarrier<D>::build_pattern() {
+  number_unknowns();
+  Workspace& w = *work_;
+  const Index n = Index(slot_.size());
+  // The matrix's pattern holds every pair's blocks, so that it is analysed once; an iteration
+  // writes its values (zero for the pairs not taken as approaching) and factorises.
+  w.triplets.clear();
+  for (Index k = 0; k < D * n; ++k) w.triplets.emplace_back(k, k, 0.0);
+  for (const Pair& p : pairs_)
+    for (Index r : {p.unknown_fluid, p.unknown_solid})
+      for (Index c : {p.unknown_fluid, p.unknown_solid})
+        if (r >= 0 && c >= 0)
+          for (int dr = 0; dr < D; ++dr)
+            for (int dc = 0; dc < D; ++dc) w.triplets.emplace_back(D * r + dr, D * c + dc, 0.0);
+  w.matrix.resize(D * n, D * n);
+  w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
+  w.solver.analyzePattern(w.matrix);
+  // Where each unknown's diagonal and each pair's four blocks sit among the matrix's values.
+  w.diagonal.resize(std::size_t(D * n));
+  for (Index k = 0; k < D * n; ++k) w.diagonal[std::size_t(k)] = w.offset(k, k);
+  w.blocks.assign(pairs_.size() * 4 * D * D, -1);
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    const Pair& p = pairs_[q];
+    const Index ends[4][2] = {{p.unknown_fluid, p.unknown_fluid}, {p.unknown_solid, p.unknown_solid},
+                              {p.unknown_fluid, p.unknown_solid}, {p.unknown_solid, p.unknown_fluid}};
+    for (int e = 0; e < 4; ++e)
+      if (ends[e][0] >= 0 && ends[e][1] >= 0)
+        for (int c = 0; c < D; ++c)
+          for (int r = 0; r < D; ++r)
+            w.blocks[((q * 4 + std::size_t(e)) * D + std::size_t(c)) * D + std::size_t(r)] = w.offset(D * ends[e][0] + r, D * ends[e][1] + c);
+  }
 }
 
 template class ImplicitBarrier<2>;

@@ -94,6 +94,8 @@ template <int D> class ImplicitBarrier {
   /// The moving particles of the pairs in increasing order, and each pair's two unknowns (-1
   /// for a clamped solid particle, which does not move).
   void number_unknowns();
+  /// number_unknowns(), and the sparse system's pattern for the pairs, analysed.
+  void build_pattern();
 
   std::vector<Pair> pairs_, approaching_;
   const Real* mass_ = nullptr;         // per particle [kg]
