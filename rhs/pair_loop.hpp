@@ -247,6 +247,17 @@ template <int D> class HeldPairs {
   std::vector<NeighborGeom<D>> pairs_;
 };
 
+/// The n pairs of particle i inside the support: from `held` if given, else computed into
+/// `inside` from the listed neighbours listed() = {first, last}.
+template <int D, class Smoothing, class Listed>
+const NeighborGeom<D>* pairs_of(HeldPairs<D>* held, Index i, Listed listed, const Smoothing& kernel,
+                                const ParticleFields<D>& f, std::vector<NeighborGeom<D>>& inside, std::size_t& n) {
+  if (held) return held->pairs(i, f, n);
+  const auto [first, last] = listed();
+  n = inside_support<D>(i, first, last - first, kernel, f, inside);
+  return inside.data();
+}
+
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 /// Two loops per particle: the first computes the geometry of every neighbour inside the
 /// support (inside_support); the second applies the terms, whose sums onto i are the only chain
@@ -278,14 +289,7 @@ template <int D, class Smoothing, class Store, class... Terms>
     // Grows to the largest neighbour count once per thread, then is reused.
     thread_local std::vector<NeighborGeom<D>> inside;
     std::size_t n;
-    const NeighborGeom<D>* geom;
-    if (held) {
-      geom = held->pairs(i, f, n);
-    } else {
-      const auto [first, last] = listed_in(i, from, neighbors);
-      n = inside_support<D>(i, first, last - first, kernel, f, inside);
-      geom = inside.data();
-    }
+    const NeighborGeom<D>* geom = pairs_of<D>(held, i, [&] { return listed_in(i, from, neighbors); }, kernel, f, inside, n);
     RateAccumulator<D> acc;
     if constexpr (requires { store.start(i, acc); }) store.start(i, acc);
     // The PairFlux terms' sum is weighed once per pair, then the others add theirs.

@@ -209,14 +209,7 @@ template <int D, class Smoothing, class... Terms>
           const Index i = *member;
           thread_local std::vector<NeighborGeom<D>> inside;
           std::size_t n;
-          const NeighborGeom<D>* geom;
-          if (held) {
-            geom = held->pairs(i, f, n);
-          } else {
-            const auto [first, last] = evaluated_by(i, end, neighbors);
-            n = inside_support<D>(i, first, last - first, kernel, f, inside);
-            geom = inside.data();
-          }
+          const NeighborGeom<D>* geom = pairs_of<D>(held, i, [&] { return evaluated_by(i, end, neighbors); }, kernel, f, inside, n);
           Sums acc;
           for (std::size_t q = 0; q < n; ++q) {
             const NeighborGeom<D>& ng = geom[q];

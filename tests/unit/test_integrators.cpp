@@ -498,31 +498,39 @@ TEST_CASE("SPH schemes: ImEx reaches second order (kdk, kdk2, symplectic) and is
   CHECK_FALSE(stiff_error(verlet, 0.1, 1000.0, 2.0) < 1.0);  // explicit: it blows up
 }
 
+namespace {
+/// A run from y = (1, 0) to t = 1, and the same run saved at 0.37 and restored into a fresh
+/// system and integrator: the same bits and steps.
+template <class System> void check_resumes_to_the_same_bits(const IntegratorSettings& s) {
+  System ode, other;
+  auto whole = make_integrator(s);
+  std::vector<Real> y = {1.0, 0.0};
+  whole->initialize(ode, 0.0, y.data());
+  whole->advance_to(0.37);
+  const IntegratorState state = whole->save();
+  const IntegratorVectors vectors = whole->save_vectors();
+  std::vector<Real> y_resumed = y;
+  whole->advance_to(1.0);
+  auto resumed = make_integrator(s);
+  resumed->restore(other, state, vectors, y_resumed.data());
+  resumed->advance_to(1.0);
+  CHECK(y_resumed == y);
+  CHECK(resumed->stats().steps == whole->stats().steps);
+}
+}  // namespace
+
 TEST_CASE("SPH schemes: saved and restored between steps, they go on to the same bits", "[integrator][symplectic]") {
   // Catches a checkpoint that misses the reused rate (kdk), the earlier level (verlet), the kept
   // implicit rate or the step counter behind verlet's forward-Euler steps.
   for (const char* spec : {"kdk", "kdk2", "symplectic", "verlet"}) {
     for (double dt : {0.01, 0.0}) {
       INFO(spec << " dt " << dt);
-      StiffDamping ode;
       IntegratorSettings s;
       s.spec = spec;
       s.fixed_step = dt;
       s.implicit = true;
       s.verlet_steps = 7;
-      auto whole = make_integrator(s);
-      std::vector<Real> y = {1.0, 0.0};
-      whole->initialize(ode, 0.0, y.data());
-      whole->advance_to(0.37);
-      const IntegratorState state = whole->save();
-      const IntegratorVectors vectors = whole->save_vectors();
-      std::vector<Real> y_resumed = y;
-      whole->advance_to(1.0);
-      auto resumed = make_integrator(s);
-      resumed->restore(ode, state, vectors, y_resumed.data());
-      resumed->advance_to(1.0);
-      CHECK(y_resumed == y);
-      CHECK(resumed->stats().steps == whole->stats().steps);
+      check_resumes_to_the_same_bits<StiffDamping>(s);
     }
   }
 }
@@ -609,24 +617,10 @@ TEST_CASE("dual: saved and restored between steps, it goes on to the same bits",
   // a configuration of the restored state.
   for (double dt : {0.01, 0.0}) {
     INFO("dt " << dt);
-    HeldOscillator ode;
     IntegratorSettings s;
     s.spec = "dual";
     s.fixed_step = dt;
-    auto whole = make_integrator(s);
-    std::vector<Real> y = {1.0, 0.0};
-    whole->initialize(ode, 0.0, y.data());
-    whole->advance_to(0.37);
-    const IntegratorState state = whole->save();
-    const IntegratorVectors vectors = whole->save_vectors();
-    std::vector<Real> y_resumed = y;
-    whole->advance_to(1.0);
-    HeldOscillator other;
-    auto resumed = make_integrator(s);
-    resumed->restore(other, state, vectors, y_resumed.data());
-    resumed->advance_to(1.0);
-    CHECK(y_resumed == y);
-    CHECK(resumed->stats().steps == whole->stats().steps);
+    check_resumes_to_the_same_bits<HeldOscillator>(s);
   }
 }
 
