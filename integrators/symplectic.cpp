@@ -188,25 +188,27 @@ void SymplecticScheme::step_to(double t_out) {
   // A whole number of acoustic steps, at least one, that fits in the advection step: at the
   // fixed dt, or planned 1 % below the present limit, so that the limit's drift over the
   // advection step does not cost a step more (the steps are then made equal to its end).
-  double t_end = t_out;
+  double t_end = t_out, limit = 0.0;
   if (lattice_.step > 0.0) {
     const long steps = std::max(1L, long(advection / lattice_.step + 1e-9));
     t_end = std::min(t_out, lattice_.t0 + double(lattice_.taken + steps) * lattice_.step);
   } else {
-    const double limit = 0.99 * system_->max_stable_step(t_, y_);
-    const double planned = advection < limit ? advection : std::floor(advection / limit) * limit;
+    limit = system_->max_stable_step(t_, y_);  // the first acoustic step's too
+    const double step = 0.99 * limit;
+    const double planned = advection < step ? advection : std::floor(advection / step) * step;
     if (t_ + planned < t_out - 1e-9 * planned) t_end = t_ + planned;
   }
+  acoustic_step(t_end, limit);
   while (t_ < t_end) acoustic_step(t_end);
   ++stats_.advection_steps;
 }
 
-void SymplecticScheme::acoustic_step(double t_end) {
+void SymplecticScheme::acoustic_step(double t_end, double known_limit) {
   // kdk, kdk2 and dual reuse the last evaluation; the others take the rate at y_n first.
   if (kind_ == Kind::symplectic || kind_ == Kind::verlet) evaluate(t_, y_);
   const NextStep next = lattice_.next(t_, t_end, [&] {
     ++stats_.stability_limited;
-    const double limit = system_->max_stable_step(t_, y_);
+    const double limit = known_limit > 0.0 ? known_limit : system_->max_stable_step(t_, y_);
     if (kind_ != Kind::dual) return limit;
     // Equal steps to the advection step's end.
     const double rest = t_end - t_;

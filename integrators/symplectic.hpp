@@ -86,8 +86,8 @@ class SymplecticScheme final : public Integrator {
   void start(OdeSystem& system, double t0, Real* y);  // initialize() without evaluating
   /// One step toward t_out (dual: one advection step); DivergenceError names the step and time.
   void step_to(double t_out);
-  /// One acoustic step toward t_end.
-  void acoustic_step(double t_end);
+  /// One acoustic step toward t_end; known_limit > 0: the stability limit at y_, already asked.
+  void acoustic_step(double t_end, double known_limit = 0.0);
   /// dual: holds the system's configuration at y_ (kept for a checkpoint in configuration_).
   void hold_configuration();
   void kdk_step(double dt);
