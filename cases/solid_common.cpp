@@ -25,6 +25,13 @@ void declare_solid_parameters(Parameters& p, double rho, double bulk, double she
          {"updated_lagrangian", "total_lagrangian"});
   p.text("stress_update", "semi_implicit", "pc's stress update: semi_implicit (Eq. 28) or explicit (the Jaumann rate, Eq. 6)",
          {"semi_implicit", "explicit"});
+  p.real("separation_distance", 1.5, "",
+         "a free solid particle with no particle of its body within this many solid spacings has broken away from it",
+         C::positive);
+  p.text("on_separation", "report",
+         "when a solid particle breaks away: report it (stderr, progress line, run.json) and go on, or stop the run "
+         "there (exit 3)",
+         {"report", "stop"});
 }
 
 SolidMaterial solid_material(const Parameters& p) {
@@ -53,6 +60,8 @@ template <int D> void setup_solid(Scene<D>& s, const Parameters& p) {
   s.solid_options.artificial_stress_e = p.get_real("artificial_stress_e");
   s.solid_options.artificial_stress_n = p.get_real("artificial_stress_n");
   s.solid_options.semi_implicit_stress = p.get_text("stress_update") == "semi_implicit";
+  s.solid_options.separation_distance = p.get_real("separation_distance");
+  s.solid_options.stop_on_separation = p.get_text("on_separation") == "stop";
   s.stress_scale = s.solid.shear_modulus;
   s.terms.insert({Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force});
   if (p.get_text("solid_formulation") == "total_lagrangian") {

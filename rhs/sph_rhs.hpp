@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -116,6 +118,36 @@ template <int D> class SphRhs final : public OdeSystem {
   const std::vector<Vec<D>>& velocities() const { return velocity_; }
   const std::vector<Real>& pressures() const { return pressure_; }
   const std::vector<Vec<D>>& normals() const { return normal_; }
+
+  /// A free solid particle with no particle of its own body within `distance` (times the
+  /// solid's spacing) at y's positions has broken away from its body. How many there are, the
+  /// first of them and its nearest particle of its body, in spacings. Candidates come from the
+  /// neighbour list (every pair within the kernel's support when it was checked); a particle
+  /// with none there is checked against its whole body, so a list a step old cannot report a
+  /// separation that is not there.
+  struct Separation {
+    Index count = 0;
+    Index particle = -1;
+    Real nearest = 0.0;
+  };
+  Separation separated_solid(const Real* y, Real distance) const {
+    const auto& P = scene_.particles;
+    const Real spacing = scene_.solid_options.particle_spacing > 0.0 ? scene_.solid_options.particle_spacing : scene_.spacing;
+    const Real d2 = sq(distance * spacing);
+    auto at = [&](Index j) -> Vec<D> { return j < layout_.n_moving ? Vec<D>(layout_.position(y, j)) : P.position[j]; };
+    Separation s;
+    for (Index i = scene_.solid_begin; i < scene_.clamp_begin; ++i) {
+      const Vec<D> ri = at(i);
+      auto near = [&](Index j) { return j != i && P.body[j] == P.body[i] && (at(j) - ri).squaredNorm() <= d2; };
+      if (std::any_of(neighbors_.begin(i), neighbors_.end(i), near)) continue;
+      Real nearest2 = std::numeric_limits<Real>::infinity();
+      for (Index j = scene_.solid_begin; j < layout_.n_moving; ++j)
+        if (j != i && P.body[j] == P.body[i]) nearest2 = std::min(nearest2, (at(j) - ri).squaredNorm());
+      if (nearest2 <= d2) continue;
+      if (s.count++ == 0) s.particle = i, s.nearest = std::sqrt(nearest2) / spacing;
+    }
+    return s;
+  }
 
   void rhs(Real, const Real* y, Real* ydot) override {
     const auto start = begin_evaluation(y, ydot);

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "integrators/integrator.hpp"
 #include "rhs/sph_rhs.hpp"
@@ -226,11 +227,40 @@ template <int D> int run_scene(const RunSetup& setup) {
   };
 
   const bool progress = !o.quiet && isatty(STDERR_FILENO);
-  InterruptGuard interrupt_guard;
-  const StopRequest interrupted = [] { return InterruptGuard::signal() != 0; };
   std::string status = "completed";
   int exit_code = 0;
   double t = resumed ? last_checkpoint_t : 0.0;
+  // A solid particle breaking away from its body, looked for after every step: the first one
+  // seen is reported (stderr and run.json), the progress line shows how many there are, and
+  // with on_separation = stop the run ends there.
+  const SolidOptions& so = scene.solid_options;
+  Index separated_now = 0, separated_max = 0;
+  nlohmann::json first_separation;
+  bool stop_on_separation = false;
+  auto watch_separation = [&] {
+    if (!scene.has_solid()) return false;
+    const auto s = rhs.separated_solid(y.data(), so.separation_distance);
+    separated_now = s.count;
+    separated_max = std::max(separated_max, s.count);
+    if (s.count > 0 && first_separation.is_null()) {
+      const double t_now = integrator->time();
+      first_separation = {{"time_s", t_now}, {"particle", s.particle}, {"nearest_over_spacing", s.nearest},
+                          {"body", scene.bodies[std::size_t(scene.particles.body[s.particle])]}};
+      std::ostringstream msg;
+      msg << "solid particle " << s.particle << " broke away from its body at t = " << t_now
+          << " s (its nearest particle of the " << first_separation["body"].get<std::string>() << " " << s.nearest
+          << " spacings away, over separation_distance = " << so.separation_distance << ")";
+      first_separation["message"] = msg.str();
+      if (!so.stop_on_separation) {  // else the run's last line says it
+        if (progress) std::fprintf(stderr, "\n");
+        std::cerr << "sphfsi: warning: " << msg.str() << "; the run goes on (on_separation = stop ends it there)\n";
+      }
+    }
+    stop_on_separation = so.stop_on_separation && s.count > 0;
+    return stop_on_separation;
+  };
+  InterruptGuard interrupt_guard;
+  const StopRequest interrupted = [&] { return InterruptGuard::signal() != 0 || watch_separation(); };
   auto last_progress = clock::now();
   try {
     std::size_t next_frame = 0, next_probe = 0;
@@ -250,8 +280,13 @@ template <int D> int run_scene(const RunSetup& setup) {
       if (!integrator->advance_to(t_event, interrupted)) t = integrator->time();  // stopped between steps
       else {
         t = t_event;
+        watch_separation();
         const bool frame = detail::due(frame_times, next_frame, t), probe = detail::due(probe_times, next_probe, t);
         write_outputs(t, probe, frame);
+      }
+      if (stop_on_separation) {  // the state it broke away in, as the last probe row and frame
+        if (table.time.empty() || t != table.time.back()) write_outputs(t, true, true);
+        throw DivergenceError(first_separation["message"].get<std::string>() + " (on_separation = stop)");
       }
       if (InterruptGuard::signal() != 0) {
         status = "interrupted";
@@ -264,12 +299,15 @@ template <int D> int run_scene(const RunSetup& setup) {
         last_progress = clock::now();
         const double wall = std::chrono::duration<double>(clock::now() - wall_start).count();
         const long steps = integrator->stats().steps;
-        std::fprintf(stderr, "\r%s: t = %.4f / %.4f s  step %ld  %.0f steps/s  ETA %.0f s   ",
-                     scene.case_name.c_str(), t, t_end, steps, steps / wall, wall * (t_end - t) / t);
+        std::fprintf(stderr, "\r%s: t = %.4f / %.4f s  step %ld  %.0f steps/s  ETA %.0f s%s   ",
+                     scene.case_name.c_str(), t, t_end, steps, steps / wall, wall * (t_end - t) / t,
+                     separated_now > 0 ? ("  " + std::to_string(separated_now) + " solid particles broken away").c_str() : "");
       }
     }
   } catch (const DivergenceError& e) {
     status = std::string("failed: ") + e.what();
+    if (!first_separation.is_null() && !stop_on_separation)  // what went first, when it is not the message itself
+      status += "; before it, " + first_separation["message"].get<std::string>();
     exit_code = 3;
   } catch (const InputError&) {
     throw;
@@ -296,6 +334,8 @@ template <int D> int run_scene(const RunSetup& setup) {
   record["integrator"]["statistics"]["step_limited_by"] = totals["step_limited_by"];
   if (rhs.has_implicit_part())  // the pc's backward-Euler solves of the barrier and their active-set iterations
     record["implicit_barrier"] = {{"solves", totals["implicit_solves"]}, {"iterations", totals["implicit_iterations"]}};
+  if (scene.has_solid())  // solid particles broken away from their body (separation_distance)
+    record["separation"] = {{"first", first_separation}, {"count_max", separated_max}, {"count_at_end", separated_now}};
   record["checkpoints"] = checkpoint_files(dir).size();
   record["particle_steps_per_second"] = wall > 0 ? double(scene.n_moving) * double(stats.steps) / wall : 0.0;
   if (!table.rows.empty()) {

@@ -70,7 +70,9 @@ int resume_command(const RunOptions& o) {
   setup.parameters = case_parameters(*setup.info);
   setup.parameters.set_from_json(saved.at("parameters"), "checkpoint");
 
-  static const std::set<std::string> may_change = {"t_end", "checkpoint_interval", "checkpoint_minutes", "checkpoint_keep"};
+  // What ends the run or what it keeps, never the steps it takes.
+  static const std::set<std::string> may_change = {"t_end", "checkpoint_interval", "checkpoint_minutes", "checkpoint_keep",
+                                                   "on_separation", "separation_distance"};
   auto sets = o.sets;
   if (!o.integrator.empty()) sets.emplace_back("integrator", o.integrator);
   for (const auto& [k, v] : sets) {
@@ -79,7 +81,8 @@ int resume_command(const RunOptions& o) {
     const nlohmann::json before = setup.parameters.to_json()[k];
     if (changed.to_json()[k] != before && !may_change.count(k))
       throw InputError("--resume: " + k + " = " + v + " differs from the run being resumed (" + before.dump() +
-                       "); only t_end, checkpoint_interval, checkpoint_minutes and checkpoint_keep may change");
+                       "); only t_end, checkpoint_interval, checkpoint_minutes, checkpoint_keep, on_separation and "
+                       "separation_distance may change");
     setup.parameters = changed;
   }
   const double t_saved = saved.at("time_s").get<double>(), t_end = setup.parameters.get_real("t_end");

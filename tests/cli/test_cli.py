@@ -180,6 +180,40 @@ class Divergence(unittest.TestCase):
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 
+    def test_broken_away_solid_particle(self):
+        # separation_distance below the lattice spacing: every plate particle counts as broken
+        # away after the first step. Reported once and the run goes on, or (stop) ended there.
+        tmp = tempfile.mkdtemp(prefix="sphfsi-cli-")
+        try:
+            common = ["--set", "t_end=0.002", "--set", "frame_interval=0.001", "--set", "separation_distance=0.9",
+                      "--no-plot", "--quiet"]
+            report = run("run", "oscillating-plate", *common, "--out", os.path.join(tmp, "report"))
+            self.assertEqual(report.returncode, 0, report.stderr)
+            self.assertEqual(report.stderr.count("broke away from its body"), 1, report.stderr)
+            with open(os.path.join(tmp, "report", "run.json")) as f:
+                record = json.load(f)
+            self.assertEqual(record["status"], "completed")
+            self.assertEqual(record["separation"]["first"]["particle"], 0)
+            self.assertGreater(record["separation"]["count_max"], 1000)
+            out = os.path.join(tmp, "stop")
+            stop = run("run", "oscillating-plate", *common, "--set", "on_separation=stop", "--out", out)
+            self.assertEqual(stop.returncode, 3, stop.stderr)
+            self.assertEqual(len(stop.stderr.strip().splitlines()), 1, stop.stderr)
+            self.assertIn("broke away from its body", stop.stderr)
+            with open(os.path.join(out, "run.json")) as f:
+                record = json.load(f)
+            self.assertTrue(record["status"].startswith("failed: solid particle 0 broke away"), record["status"])
+            t_stop = record["simulated_time_s"]
+            self.assertLess(t_stop, 1e-4)  # after its first step, not at the next output time
+            import h5py
+            with h5py.File(os.path.join(out, "frames.h5"), "r") as f:  # the state it stopped in is the last frame
+                last = f["frames"][sorted(f["frames"].keys())[-1]]
+                self.assertEqual(last.attrs["time"], t_stop)
+            with open(os.path.join(out, "probes.csv")) as f:
+                self.assertAlmostEqual(float(list(csv.reader(f))[-1][0]), t_stop, delta=1e-15)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
 
 class Interrupt(unittest.TestCase):
     def test_sigint_and_sigterm_stop_cleanly(self):

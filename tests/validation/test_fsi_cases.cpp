@@ -1,11 +1,14 @@
-// Fluid-structure interaction at CI size: a fluid block thrown at an elastic wall, and the
-// elastic gate against the early experimental points (METHOD §4, §6.3).
+// Fluid-structure interaction at CI size: a fluid block thrown at an elastic wall, the elastic
+// gate against the early experimental points (METHOD §4, §6.3), and the 10-across gate's corner
+// from a stored state.
 #include <catch2/catch.hpp>
 
 #include "cases/common.hpp"
 #include "integrators/integrator.hpp"
 #include "rhs/barrier_force.hpp"
 #include "rhs/sph_rhs.hpp"
+#include "src/app/time_stepping.hpp"
+#include "src/io/checkpoint.hpp"
 #include "tests/run_case.hpp"
 
 using namespace sphfsi;
@@ -140,4 +143,56 @@ TEST_CASE("elastic gate with MRIStep's ImEx coupling takes the paper's barrier a
   CHECK_THAT(r["integrator"]["notes"].get<std::string>(), Catch::Contains("ImEx"));
   CHECK(r["results"]["penetrations_max"].get<double>() == 0.0);
   CHECK(r["results"]["tip_ux_max"].get<double>() > 0.0);
+}
+
+namespace {
+
+/// From the state in tests/data/elastic-gate-10-across-0.3s (the documented 10-across gate,
+/// `dx_solid=0.0005 substeps=4 barrier_dt=stable`, at t = 0.3 s: its checkpoint), the gate with
+/// the barrier's dt_b `barrier_dt` stepped to t_end, the separation looked for after every step.
+/// Returns the first time a gate particle broke away, or a negative number if none did.
+double gate_breaks_away_at(const std::string& barrier_dt, double t_end) {
+  std::vector<std::string> warnings;
+  const auto c = read_latest_checkpoint(std::string(SPHFSI_SOURCE_DIR) + "/tests/data/elastic-gate-10-across-0.3s", warnings);
+  REQUIRE(c);
+  const CaseInfo& info = find_case("elastic-gate");
+  Parameters p = case_parameters(info);
+  p.set_from_json(c->record.at("parameters"), "checkpoint");
+  p.set("barrier_dt", barrier_dt, "test");
+  Scene<2> scene = info.build_2d(p);
+  auto integrator = make_integrator(resolve_time_stepping(p, scene));
+  SphRhs<2> rhs(scene);
+  REQUIRE(c->state.size() == rhs.size());
+  std::vector<Real> y = c->state;
+  const double t0 = c->record.at("time_s").get<double>();
+  integrator->initialize(rhs, t0, y.data());
+  double broke = -1.0;
+  const StopRequest separated = [&] {
+    if (rhs.separated_solid(y.data(), scene.solid_options.separation_distance).count == 0) return false;
+    broke = integrator->time();
+    return true;
+  };
+  try {
+    integrator->advance_to(t_end, separated);
+  } catch (const DivergenceError&) {  // left the domain between two looks: counts as broken away
+    if (broke < 0.0) broke = integrator->time();
+  }
+  return broke;
+}
+
+}  // namespace
+
+// Issue 40: at t = 0.3 s the gate's free end carries a fluid particle 0.7 gate spacings from its
+// upstream corner; with dt_b = 1.02e-4 s (barrier_dt=stable, the rule of the commit the issue was
+// found at) the corner's particles swing to +-0.4 MPa from 0.307 s and one breaks away at
+// 0.3086 s, then falls through the floor (walls do not act on the solid). The case's default,
+// the paper's dt_b (1.5e-6 s at this gate's spacing, taken implicitly), holds the corner together
+// to 0.312 s. Catches: a default barrier that is weaker again, an implicit barrier that does not
+// act, a separation check that misses a particle flying off. The second half keeps the fixture
+// honest: if the weak barrier no longer breaks the corner, this state no longer tests anything.
+TEST_CASE("elastic gate at 10 across: the paper's barrier keeps the corner the weak one tears off", "[validation][fsi]") {
+  CHECK(gate_breaks_away_at("auto", 0.312) < 0.0);
+  const double weak = gate_breaks_away_at("stable", 0.312);
+  CHECK(weak > 0.3);
+  CHECK(weak < 0.31);
 }
