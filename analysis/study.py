@@ -16,9 +16,10 @@ members are kept, interrupted ones continue from their checkpoints. Writes DIR/K
 DIR/KIND.png and DIR/KIND.md (DIR: --out, default runs/study/KIND-TARGET-SIZE).
 
 A run is unstable when it diverges (non-finite rates, a particle leaves the domain: exit 3), when
-its total energy rises above (1 + ENERGY_GROWTH) times the initial one, or when two particles of
-more than PAIRED_FRACTION of the solid particles have a neighbour of their body closer than half
-their initial spacing (probes total_energy_J_per_m and paired_fraction, written every probe interval).
+a solid particle breaks away from its body (run.json's separation), when its total energy rises
+above (1 + ENERGY_GROWTH) times the initial one, or when two particles of more than
+PAIRED_FRACTION of the solid particles have a neighbour of their body closer than half their
+initial spacing (probes total_energy_J_per_m and paired_fraction, written every probe interval).
 """
 import argparse
 import csv
@@ -207,10 +208,13 @@ def judge(folder):
     status = r.get("status", "")
     if status.startswith("failed"):
         message = status[len("failed: "):]
-        reason = next((w for w in ("left the domain", "non-finite", "clumped") if w in message), message[:40])
+        reason = next((w for w in ("broke away", "left the domain", "non-finite", "clumped") if w in message), message[:40])
         return "unstable", reason, r.get("simulated_time_s")
     if status != "completed":
         return "not run", status, None
+    first_separation = (r.get("separation") or {}).get("first")
+    if first_separation:
+        return "unstable", "broke away", first_separation["time_s"]
     p = read_probes(folder)
     t = p["t"]
     for name, col in p.items():
@@ -361,7 +365,7 @@ def stability(a):
 
     lines = [f"# Stability: {a.target} ({about}), size {a.size}", "",
              f"Settings: {' '.join(common)}; fixed step dt = CFL x {unit:.4g} s (h_min / c). "
-             f"Unstable: diverged, total energy above {1 + ENERGY_GROWTH:g} x the initial, or more than "
+             f"Unstable: diverged, a solid particle broken away, total energy above {1 + ENERGY_GROWTH:g} x the initial, or more than "
              f"{100 * PAIRED_FRACTION:g} % of the solid particles closer than half their spacing to a neighbour. CFL ladder searched: {', '.join(f'{c:g}' for c in ladder)}.", "",
              "Largest stable CFL number (first unstable rung, and why):", "",
              "| integrator | " + " | ".join(f"α = {al}" for al in alphas) + " |", "|---|" + "---|" * len(alphas)]

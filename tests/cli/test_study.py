@@ -37,6 +37,23 @@ class Study(unittest.TestCase):
     def tearDown(self):
         self.tmp.cleanup()
 
+    def test_a_particle_broken_away_is_unstable(self):
+        # separation_distance below the lattice spacing: every plate particle counts as broken
+        # away after the first step, in a run that completes.
+        folder = os.path.join(self.out, "plate")
+        subprocess.run([SPHFSI, "run", "oscillating-plate", "--set", "t_end=0.002", "--set", "frame_interval=0.001",
+                        "--set", "separation_distance=0.9", "--out", folder, "--quiet", "--no-plot"],
+                       check=True, capture_output=True, timeout=120)
+        import importlib.util
+        spec = importlib.util.spec_from_file_location(
+            "study_script", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "analysis", "study.py"))
+        script = importlib.util.module_from_spec(spec)
+        sys.path.insert(0, os.path.dirname(spec.origin))
+        spec.loader.exec_module(script)
+        verdict, reason, t = script.judge(folder)
+        self.assertEqual((verdict, reason), ("unstable", "broke away"))
+        self.assertLess(t, 1e-4)
+
     def outputs(self, folder, kind):
         for ext in ("csv", "png", "md"):
             path = os.path.join(folder, f"{kind}.{ext}")
