@@ -16,9 +16,9 @@ using sphfsi::testing::run_case;
 
 namespace {
 
-/// A 0.02 x 0.04 m water block at 3 m/s towards an elastic slab (the gate's rubber, 0.006 m
+/// A 0.02 x 0.04 m water block at `speed` towards an elastic slab (the gate's rubber, 0.006 m
 /// thick, 0.06 m high, held at its top and bottom rows), no gravity, no walls.
-Scene<2> block_impact(bool barrier) {
+Scene<2> block_impact(bool barrier, double speed) {
   const double dx = 0.002, h = 1.3 * dx;
   Scene<2> s;
   s.case_name = "block-impact";
@@ -35,7 +35,7 @@ Scene<2> block_impact(bool barrier) {
   const Vec<2> origin(0.5 * dx, 0.5 * dx);
   add_block<2>(s.particles, {-0.024, 0.01}, {-0.004, 0.05}, dx, 1000.0 * dx * dx, [](const Vec<2>&) { return 1000.0; },
                Kind::fluid, 0, origin);
-  for (auto& v : s.particles.velocity) v = Vec<2>(3.0, 0.0);
+  for (auto& v : s.particles.velocity) v = Vec<2>(speed, 0.0);
   s.solid_begin = s.particles.size();
   const long cols = 3, rows = 30, held = 2;
   auto slab = [&](long col, long row) { return Vec<2>((Real(col) + 0.5) * dx, (Real(row) + 0.5) * dx); };
@@ -62,10 +62,16 @@ Scene<2> block_impact(bool barrier) {
 
 }  // namespace
 
-TEST_CASE("a fluid block thrown at an elastic wall stays out of it", "[validation][fsi]") {
+// At 8 m/s the block's front particles reach into the slab without the barrier (2 counted inside
+// at the worst output; 6 and 10 m/s measured the same way give 2 and 4), and none do with it
+// (none at 3-10 m/s; from 12 m/s two get in even with it). Catches: the barrier off, its sign or
+// its dt_b wrong, the pressure coupling between fluid and solid missing (the water would not
+// bend the slab).
+TEST_CASE("a fluid block thrown at an elastic wall stays out of it with the barrier, not without", "[validation][fsi]") {
+  const double speed = 8.0;
   for (bool barrier : {true, false}) {
     INFO("barrier force " << (barrier ? "on" : "off"));
-    const Scene<2> s = block_impact(barrier);
+    const Scene<2> s = block_impact(barrier, speed);
     SphRhs<2> rhs(s);
     std::vector<Real> y(rhs.size());
     rhs.initial_state(y.data());
@@ -74,8 +80,8 @@ TEST_CASE("a fluid block thrown at an elastic wall stays out of it", "[validatio
     auto integrator = make_integrator(settings);
     integrator->initialize(rhs, 0.0, y.data());
     Real worst = 0.0, nearest = 1.0, slab_push = 0.0;
-    for (int k = 1; k <= 40; ++k) {  // 0.02 s: the block arrives at ~1.5 ms and splashes
-      integrator->advance_to(5e-4 * k);
+    for (int k = 1; k <= 40; ++k) {  // 7.5 ms: the block arrives at once and splashes
+      integrator->advance_to(5e-4 * 3.0 / speed * k);
       rhs.unpack(y.data());
       const ProbeContext<2> c{s, integrator->time(), rhs.positions(), rhs.velocities(), y.data() + rhs.layout().density_offset(),
                               rhs.pressures(), rhs.deviatoric_stresses()};
@@ -84,9 +90,10 @@ TEST_CASE("a fluid block thrown at an elastic wall stays out of it", "[validatio
       for (Index i = s.solid_begin; i < s.clamp_begin; ++i)
         slab_push = std::max(slab_push, rhs.positions()[i][0] - s.particles.position[i][0]);
     }
-    CHECK(nearest < 0.002);    // the water reached the slab (its face is at x = 0) ...
-    CHECK(slab_push > 1e-4);   // ... and bent it
-    CHECK(worst == 0.0);       // ... without a fluid particle inside it
+    CHECK(nearest < 0.002);   // the water reached the slab (its face is at x = 0) ...
+    CHECK(slab_push > 1e-4);  // ... and bent it
+    if (barrier) CHECK(worst == 0.0);  // ... without a fluid particle inside it
+    else CHECK(worst > 0.0);           // ... while without the barrier some get in
   }
 }
 
@@ -196,3 +203,4 @@ TEST_CASE("elastic gate at 10 across: the paper's barrier keeps the corner the w
   CHECK(weak > 0.3);
   CHECK(weak < 0.31);
 }
+
