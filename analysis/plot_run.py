@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from sphfsi_data import read_frames, read_probes, read_reference, read_run
+from sphfsi_data import read_frames, read_probes, read_reference, read_run, table1
 
 
 def plot_probes(run_dir, run, probes):
@@ -130,11 +130,6 @@ def thin_plate(run):
     return omega, c0, L
 
 
-# Table 1 of the paper (A/L, T c0/L).
-TABLE1 = [("this paper", 0.125, 80.95), ("Antoci 2007", 0.124, 81.5), ("Gray 2001", 0.125, 82.0),
-          ("thin-plate theory", 0.115, 72.39)]
-
-
 def plot_oscillating_plate(run_dir, run, probes):
     omega, c0, L = thin_plate(run)
     v0L = run["parameters"]["v0L"]
@@ -143,7 +138,7 @@ def plot_oscillating_plate(run_dir, run, probes):
     ax.plot(t, probes["tip_uy"] / L, "k-", label=f"sphfsi ({run['integrator']['name']}, dx = {run['parameters']['dx']:.4g} m)")
     ax.plot(t, v0L * c0 / omega * np.sin(omega * t) / L, "b--", label="thin-plate theory")
     res = run.get("results", {})
-    lines = [f"{n}: {a:.3f} / {T:.2f}" for n, a, T in TABLE1]
+    lines = [f"{n}: {a:.3f} / {T:.2f}" for n, (a, T) in table1().items()]  # the paper's Table 1
     if "amplitude_over_L" in res and "period_c0_over_L" in res:
         lines.insert(0, f"sphfsi: {res['amplitude_over_L']:.3f} / {res['period_c0_over_L']:.2f}")
     ax.text(0.98, 0.02, "A/L / T c0/L\n" + "\n".join(lines), transform=ax.transAxes, ha="right", va="bottom",

@@ -41,6 +41,34 @@ def read_reference(relative_path):
     return columns, data
 
 
+def read_table(relative_path):
+    """A reference table with a name column (reference/paper_tables): a list of rows, each a dict
+    by the header's names, numbers as floats."""
+    path = os.path.join(REFERENCE, relative_path)
+    with open(path) as f:
+        lines = [l.strip() for l in f if l.strip() and not l.startswith("#")]
+    columns = lines[0].split(",")
+
+    def cell(v):
+        try:
+            return float(v)
+        except ValueError:
+            return v
+    return [dict(zip(columns, (cell(v) for v in l.split(",")))) for l in lines[1:]]
+
+
+def table1():
+    """The paper's Table 1 (the oscillating plate): {source: (A/L, T c0/L)}."""
+    return {r["source"]: (r["amplitude_over_L"], r["period_c0_over_L"])
+            for r in read_table("paper_tables/table1_oscillating_plate.csv")}
+
+
+def table2():
+    """The paper's Table 2 (the gate's stiffness sweep): {member: (G [Pa], K [Pa])}."""
+    return {r["member"]: (r["shear_modulus_Pa"], r["bulk_modulus_Pa"])
+            for r in read_table("paper_tables/table2_gate_stiffness.csv")}
+
+
 def run_member(sphfsi, case, folder, integrator, sets, threads=1):
     """Runs one member of a study (`sphfsi run CASE`) into folder, unless its run.json already
     says completed (studies resume). sets: a list of 'key=value'. Returns the folder."""

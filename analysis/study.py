@@ -32,7 +32,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sphfsi_data import ROOT, read_probes  # noqa: E402
+from sphfsi_data import ROOT, read_probes, table1, table2  # noqa: E402
 
 ENERGY_GROWTH = 1.0  # the artificial stress alone raises the plate's energy by up to 44 % (docs/validation.md)
 PAIRED_FRACTION = 0.01  # of the solid particles, with a neighbour closer than half their spacing
@@ -94,9 +94,8 @@ SINGLE_RATE = ["dt=3e-6", "substeps=1"]
 GATE = {"ci": SINGLE_RATE + ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.004"],
         "docs": SINGLE_RATE + ["dx=0.0025", "dx_solid=0.00125", "dx_fluid_far=0.0025", "t_end=0.04"],
         "paper": SINGLE_RATE + ["t_end=0.4"]}
-# The gate's moduli of METHOD §6.4 Table 2 (also the sweep preset gate-stiffness).
-GATE_H = ["shear_modulus=7.259e6", "bulk_modulus=33.875e6"]
-GATE_D = ["shear_modulus=1.281e6", "bulk_modulus=5.978e6"]
+# The stiffest and softest gates of METHOD §6.4 Table 2 (also the sweep preset gate-stiffness).
+GATE_H, GATE_D = ([f"shear_modulus={G:g}", f"bulk_modulus={K:g}"] for G, K in (table2()["H+70"], table2()["D-70"]))
 
 SPHINXSYS_DAM_BREAK = ["column_width=1.2", "column_height=0.6", "tank_length=3.2196", "tank_height=1.8", "dx=0.015",
                        "c0=48.52"]
@@ -409,8 +408,9 @@ def data_error(case, folder):
     """The error against the experiment or the paper's numbers, in the units of history_error;
     None where the case has none at this length."""
     res = (read_record(folder).get("results") or {})
-    if case == "oscillating-plate" and "period_c0_over_L" in res:  # Table 1: A/L 0.125, T c0/L 80.95
-        return max(abs(res["amplitude_over_L"] - 0.125) / 0.125, abs(res["period_c0_over_L"] - 80.95) / 80.95)
+    if case == "oscillating-plate" and "period_c0_over_L" in res:  # the paper's own row of Table 1
+        a, T = table1()["this paper"]
+        return max(abs(res["amplitude_over_L"] - a) / a, abs(res["period_c0_over_L"] - T) / T)
     if case == "elastic-gate" and res.get("tip_ux_rmse_points", 0) >= 3:  # the experiment from 0.084 s on
         return math.hypot(res["tip_ux_rmse"], res["tip_uy_rmse"])
     if case == "dam-break" and res.get("front_rmse_Z_martin_moyce") is not None:  # Z = x / a, in metres here

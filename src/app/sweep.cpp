@@ -1,4 +1,5 @@
 #include "src/app/sweep.hpp"
+#include "src/io/reference_data.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -216,15 +217,10 @@ SweepPlan read_sweep_file(const std::string& path) { return parse_sweep_text(rea
 std::vector<std::string> preset_names() { return {"gate-stiffness", "gate-thickness"}; }
 
 SweepPlan preset_plan(const std::string& name) {
-  if (name == "gate-stiffness") {
-    // METHOD §6.4, Table 2: nu = 0.4 fixed; shear and bulk modulus in MPa.
-    const std::vector<std::tuple<const char*, const char*, const char*>> table = {
-        {"base", "4.27", "20"},    {"A-10", "3.843", "17.934"}, {"B-30", "2.989", "13.940"},
-        {"C-50", "2.135", "9.963"}, {"D-70", "1.281", "5.978"},  {"E+10", "4.697", "21.919"},
-        {"F+30", "5.551", "25.904"}, {"G+50", "6.405", "29.890"}, {"H+70", "7.259", "33.875"}};
+  if (name == "gate-stiffness") {  // METHOD §6.4, Table 2
     SweepPlan plan{"elastic-gate", {}, {}};
-    for (const auto& [member, G, K] : table)
-      plan.members.push_back({member, {{"shear_modulus", std::string(G) + "e6"}, {"bulk_modulus", std::string(K) + "e6"}}});
+    for (auto& row : read_reference_rows("paper_tables/table2_gate_stiffness.csv"))
+      plan.members.push_back({row.at("member"), {{"shear_modulus", row.at("shear_modulus_Pa")}, {"bulk_modulus", row.at("bulk_modulus_Pa")}}});
     return plan;
   }
   if (name == "gate-thickness") return grid_plan("elastic-gate", {"gate_thickness=0.005,0.007,0.01"});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,31 +14,46 @@ std::string reference_dir() {
   return std::string(SPHFSI_SOURCE_DIR) + "/reference";
 }
 
-ReferenceSeries read_reference(const std::string& relative_path) {
+namespace {
+/// The header's names and each data row's cells, as text.
+std::pair<std::vector<std::string>, std::vector<std::vector<std::string>>> read_cells(const std::string& relative_path) {
   const std::string path = reference_dir() + "/" + relative_path;
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read reference data " + path);
-  ReferenceSeries s;
+  std::vector<std::vector<std::string>> lines;
   std::string line;
-  bool header = true;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::stringstream row(line);
     std::string cell;
-    std::size_t k = 0;
-    while (std::getline(row, cell, ',')) {
-      if (header) {
-        s.columns.push_back(cell);
-        s.values.emplace_back();
-      } else if (k < s.values.size()) {
-        s.values[k].push_back(std::stod(cell));
-      }
-      ++k;
-    }
-    header = false;
+    lines.emplace_back();
+    while (std::getline(row, cell, ',')) lines.back().push_back(cell);
   }
-  if (s.columns.empty()) throw std::runtime_error("no data in " + path);
+  if (lines.empty()) throw std::runtime_error("no data in " + path);
+  std::vector<std::string> header = std::move(lines.front());
+  lines.erase(lines.begin());
+  return {header, lines};
+}
+}  // namespace
+
+ReferenceSeries read_reference(const std::string& relative_path) {
+  auto [header, rows] = read_cells(relative_path);
+  ReferenceSeries s;
+  s.columns = header;
+  s.values.resize(header.size());
+  for (const auto& row : rows)
+    for (std::size_t k = 0; k < row.size() && k < header.size(); ++k) s.values[k].push_back(std::stod(row[k]));
   return s;
+}
+
+std::vector<std::map<std::string, std::string>> read_reference_rows(const std::string& relative_path) {
+  auto [header, rows] = read_cells(relative_path);
+  std::vector<std::map<std::string, std::string>> table;
+  for (const auto& row : rows) {
+    auto& r = table.emplace_back();
+    for (std::size_t k = 0; k < row.size() && k < header.size(); ++k) r[header[k]] = row[k];
+  }
+  return table;
 }
 
 double interpolate(const std::vector<double>& x, const std::vector<double>& y, double xq) {

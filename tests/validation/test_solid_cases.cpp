@@ -1,8 +1,10 @@
 // The oscillating plate at CI size against the paper's Table 1 (METHOD §6.2).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "src/io/reference_data.hpp"
 #include "tests/run_case.hpp"
 
 using namespace sphfsi;
@@ -12,8 +14,13 @@ using sphfsi::testing::run_case;
 // stress: at this resolution the tensile instability does not develop within the run, and the
 // artificial stress (Eq. 29-36 as specified) is measured to soften the plate (T c0/L 86 instead
 // of 80; see docs/validation.md). Tolerances as the issue states them: amplitude within 5 % and
-// period within 3 % of the paper's SPH values (A/L = 0.125, T c0/L = 80.95).
+// period within 3 % of the paper's SPH values (A/L = 0.125, T c0/L = 80.95; its Table 1 as
+// reference/paper_tables holds it).
 TEST_CASE("oscillating plate matches the paper's Table 1 (pc and ERK, alpha 0.1 and 1)", "[validation][plate]") {
+  const auto table1 = read_reference_rows("paper_tables/table1_oscillating_plate.csv");
+  const auto paper = std::find_if(table1.begin(), table1.end(), [](const auto& row) { return row.at("source") == "this paper"; });
+  REQUIRE(paper != table1.end());
+  const double amplitude = std::stod(paper->at("amplitude_over_L")), period = std::stod(paper->at("period_c0_over_L"));
   for (const std::string integrator : {"pc", "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3"})
     for (const std::string alpha : {"0.1", "1"}) {
       INFO(integrator << ", alpha = " << alpha);
@@ -23,8 +30,8 @@ TEST_CASE("oscillating plate matches the paper's Table 1 (pc and ERK, alpha 0.1 
                                {"alpha", alpha}, {"integrator", integrator}, {"frame_interval", "0.3"}},
                               tag);
       REQUIRE(r["status"] == "completed");
-      CHECK(r["results"]["amplitude_over_L"].get<double>() == Approx(0.125).epsilon(0.05));
-      CHECK(r["results"]["period_c0_over_L"].get<double>() == Approx(80.95).epsilon(0.03));
+      CHECK(r["results"]["amplitude_over_L"].get<double>() == Approx(amplitude).epsilon(0.05));
+      CHECK(r["results"]["period_c0_over_L"].get<double>() == Approx(period).epsilon(0.03));
       CHECK(r["results"]["zero_crossings"].get<int>() >= 4);
       if (alpha == "0.1") {
         // Kinetic + elastic energy: the hypoelastic discretisation conserves it (within 5 %
