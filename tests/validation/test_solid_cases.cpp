@@ -44,6 +44,19 @@ TEST_CASE("oscillating plate matches the paper's Table 1 (pc and ERK, alpha 0.1 
     }
 }
 
+// The paper's full method, the artificial stress on (e = 0.3, n = 4), at the same H/5 and 0.6 s:
+// measured A/L = 0.1305 and T c0/L = 86.2, 4.4 % and 6.5 % above the paper's own Table 1 row
+// (H/10: 0.134 and 86.5, no closer). So Table 1 is not reproduced with the paper's method as
+// specified (docs/validation.md); this test pins today's values, within 2 %. Catches: the
+// artificial stress off (T c0/L 80), at half or twice its factor e (82.8, 94.6), or with a
+// sign slip (the plate then pairs and stiffens or blows up).
+TEST_CASE("oscillating plate with the paper's artificial stress: Table 1's period 6.5 % longer, pinned", "[validation][plate]") {
+  const auto r = run_case("oscillating-plate", {{"dx", "0.004"}, {"t_end", "0.6"}, {"frame_interval", "0.3"}}, "plate-paper-method");
+  REQUIRE(r["status"] == "completed");
+  CHECK(r["results"]["amplitude_over_L"].get<double>() == Approx(0.1305).epsilon(0.02));
+  CHECK(r["results"]["period_c0_over_L"].get<double>() == Approx(86.2).epsilon(0.02));
+}
+
 TEST_CASE("pc with the semi-implicit stress update and ERK give the same plate", "[validation][plate]") {
   // The same f, the same spatial discretisation: the time integrators must agree far below the
   // spatial error (here with the artificial stress on, the paper's full method).
