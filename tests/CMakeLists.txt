@@ -5,6 +5,7 @@ add_executable(sphfsi_tests
   unit/test_kernels.cpp
   unit/test_neighbors.cpp
   unit/test_sph_operators.cpp
+  unit/test_pair_terms.cpp
   unit/test_integrators.cpp
   unit/test_solid.cpp
   unit/test_fsi.cpp
