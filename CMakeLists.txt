@@ -82,6 +82,7 @@ add_library(sphfsi_lib STATIC
   integrators/integrator_state.cpp
   cases/registry.cpp
   cases/common.cpp
+  cases/user_probes.cpp
   cases/hydrostatic_tank.cpp
   cases/dam_break.cpp
   cases/gate_flow.cpp

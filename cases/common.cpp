@@ -16,6 +16,9 @@ void declare_common_parameters(Parameters& p) {
   p.real("t_end", 0.2, "s", "simulated end time", C::positive);
   p.real("frame_interval", 0.01, "s", "time between frames in frames.h5", C::positive);
   p.real("probe_interval", 0.001, "s", "time between rows of probes.csv", C::positive);
+  p.text("probes", "",
+         "probes of your own, after the case's: items separated by ';', each [NAME=]KIND(ARGS): pressure(x, y[, z], "
+         "size_x, size_y[, size_z]) a sensor's pressure [Pa], level(x) the water level [m], velocity(x, y[, z]) [m/s]");
   p.real_or_auto("checkpoint_interval", std::nullopt, "s", "simulated time between checkpoints (auto: 10 frame intervals; 0: only at the end)", C::non_negative);
   p.real("checkpoint_minutes", 10.0, "min", "wall-clock time between checkpoints (0: none by the clock)", C::non_negative);
   p.integer("checkpoint_keep", 3, "checkpoints kept in DIR/checkpoints (the newest)");

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "cases/user_probes.hpp"
 #include "integrators/integrator.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/app/runner.hpp"
@@ -60,6 +61,7 @@ template <int D> int run_scene(const RunSetup& setup) {
     if constexpr (D == 2) return setup.info->build_2d(p);
     else return setup.info->build_3d(p);
   }();
+  add_user_probes(scene, p.get_text("probes"));
   check_inside_domain(scene);
   // The step policy may set the scene's dt_b (barrier_dt = stable); the scene is fixed after it.
   const IntegratorSettings settings = resolve_time_stepping(p, scene);

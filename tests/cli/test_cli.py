@@ -127,6 +127,23 @@ class BadInput(unittest.TestCase):
         self.assert_input_error(run("run", "oscillating-plate", "--set", "solid_formulation=eulerian", *self.out()),
                                 "solid_formulation")
 
+    def test_bad_user_probes(self):
+        for spec, words in [("p=pressur(1, 0.1, 0, 0.01)", ["unknown kind 'pressur'"]),
+                            ("pressure(0.1, 0.1)", ["pressure takes 4 numbers"]),
+                            ("velocity(0.1, x)", ["'x' is not a number"]),
+                            ("level(50)", ["outside the domain"]),
+                            ("a b=level(0.1)", ["a name is letters"]),
+                            ("surge_front=level(0.1)", ["a column surge_front_m is there already"]),
+                            ("gauge=level(0.1); velocity(0.05, 0.05)", []),  # fine
+                            ("level(0.1", ["[NAME=]KIND(ARGS)"])]:
+            result = run("run", "dam-break", *TINY, "--set", f"probes={spec}", *self.out(str(abs(hash(spec)))))
+            if words:
+                self.assert_input_error(result, "probes:", *words)
+            else:
+                self.assertEqual(result.returncode, 0, result.stderr)
+        self.assert_input_error(run("run", "dam-break", *TINY, "--set", "probes=a=level(0.1); a=level(0.2)", *self.out("dup")),
+                                "a column a_m is there already")
+
     def test_gate_flow_is_2d_only(self):
         self.assert_input_error(run("run", "gate-flow", "--set", "dim=3", *self.out()), "2D only")
 

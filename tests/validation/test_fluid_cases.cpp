@@ -10,11 +10,32 @@ using sphfsi::testing::run_case;
 // the fluid in the middle half of the tank, at the floor; averaged over the last fifth of the
 // run. The line's slope must be -rho0 g within 2 % too. (The wall layer's own pressure is
 // reported in the results; it carries the dummy walls' discretisation error.)
-TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (2D)", "[validation][hydrostatic]") {
-  const auto r = run_case("hydrostatic-tank", {{"dx", "0.005"}, {"t_end", "1.0"}}, "hydrostatic-2d");
+// With the user's probes of the same run: a pressure sensor 0.02 m wide on the floor's surface,
+// a level gauge and a velocity point in the water, their means over t >= 0.5 s (measured 977.5
+// Pa against rho0 g H = 981, 0.09998 m, |v| below 0.006 m/s). Catches: a sensor without the
+// Shepard normalisation or the walls' pressures (half the value on the floor), one reading the
+// wrong field, a gauge off by a layer.
+TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (2D), as the user's probes read it too", "[validation][hydrostatic]") {
+  const auto r = run_case("hydrostatic-tank",
+                          {{"dx", "0.005"}, {"t_end", "1.0"},
+                           {"probes", "floor=pressure(0.05, 0, 0.02, 0); surface=level(0.05); mid=velocity(0.05, 0.05)"}},
+                          "hydrostatic-2d");
   REQUIRE(r["status"] == "completed");
   CHECK(std::abs(r["results"]["bottom_pressure_relative_error"].get<double>()) < 0.02);
   CHECK(std::abs(r["results"]["pressure_gradient_relative_error"].get<double>()) < 0.02);
+  const auto t = sphfsi::testing::probe_column("hydrostatic-2d", "t");
+  auto late_mean = [&](const std::string& column) {
+    const auto v = sphfsi::testing::probe_column("hydrostatic-2d", column);
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (t[k] >= 0.5) sum += v[k], ++n;
+    return sum / n;
+  };
+  CHECK(late_mean("floor_Pa") == Approx(1000.0 * 9.81 * 0.1).epsilon(0.02));
+  CHECK(late_mean("surface_m") == Approx(0.1).margin(0.005));
+  for (const char* c : {"mid_u_mps", "mid_v_mps"})
+    for (double v : sphfsi::testing::probe_column("hydrostatic-2d", c)) CHECK(std::abs(v) < 0.01);
 }
 
 TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (3D)", "[validation][hydrostatic]") {
