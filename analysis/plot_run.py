@@ -57,6 +57,20 @@ def plot_dam_break(run_dir, run, probes):
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "surge_front.png"), dpi=120)
     plt.close(fig)
+    sensors = [n for n in probes if n.endswith("_Pa")]  # the user's pressure probes
+    if sensors:
+        H, rho0 = p["column_height"], p["rho0"]
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for name in sensors:
+            ax.plot(probes["t"] * np.sqrt(g / H), probes[name] / (rho0 * g * H), label=name[:-3])
+        ax.set_xlabel(r"$t\sqrt{g/H}$")
+        ax.set_ylabel(r"$p / (\rho_0 g H)$")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        ax.set_title(f"Dam break: pressure sensors (H = {H} m, dx = {p['dx']} m)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(run_dir, "pressures.png"), dpi=120)
+        plt.close(fig)
 
 
 def free_surface_profile(x, y, dx):

@@ -119,11 +119,8 @@ template <int D> void add_user_probes(Scene<D>& s, const std::string& spec) {
       add_column(name + "_Pa", [W, support, full, points, fluid](const ProbeContext<D>& c) {
         Real total = 0.0;
         for (const auto& q : points) {
-          const auto wet = kernel_sums(c, W, support, q, fluid, [](Index) { return 1.0; }).second;
-          if (wet <= 0.0) continue;  // no fluid within the support: 0 Pa (a wall keeps its last density)
-          const auto [sum, weight] = kernel_sums(c, W, support, q, [](Kind k) { return k == Kind::fluid || k == Kind::wall; },
-                                                 [&](Index i) { return c.pressure[i]; });
-          total += sum / weight;
+          const auto [sum, weight] = kernel_sums(c, W, support, q, fluid, [&](Index i) { return c.pressure[i]; });
+          if (weight > 0.0) total += sum / weight;  // else dry: 0 Pa
         }
         return total / Real(points.size());
       });

@@ -10,12 +10,12 @@ namespace sphfsi {
 /// Adds the probes `spec` names: items separated by ';', each `[NAME=]KIND(ARGS)` with
 ///   pressure(x, y[, z], size_x, size_y[, size_z])
 ///                              a sensor's pressure: the kernel (Shepard) average of the
-///                              fluid's and walls' pressure at points about half a spacing apart
-///                              over the box of these extents centred at the point (0 along a
-///                              wall's normal: a sensor on a wall, which may sit on its surface
-///                              or in its first layers, where the dummy particles carry the
-///                              wall's pressure), a point counting 0 where no fluid particle is
-///                              within the kernel's support (dry)              column NAME_Pa
+///                              fluid's pressure at points about half a spacing apart over the
+///                              box of these extents centred at the point (0 along a wall's
+///                              normal: a sensor on a wall's surface), a point counting 0 where
+///                              no fluid particle is within the kernel's support (dry). The
+///                              walls' dummy particles are left out: their densities keep the
+///                              compression of an impact (docs/validation.md). column NAME_Pa
 ///   level(x)                   the highest fluid particle within one spacing of x  NAME_m
 ///   velocity(x, y[, z])        the fluid's Shepard-averaged velocity at the point, 0 where the
 ///                              fluid fills less than half the kernel's weight

@@ -11,10 +11,10 @@ using sphfsi::testing::run_case;
 // run. The line's slope must be -rho0 g within 2 % too. (The wall layer's own pressure is
 // reported in the results; it carries the dummy walls' discretisation error.)
 // With the user's probes of the same run: a pressure sensor 0.02 m wide on the floor's surface,
-// a level gauge and a velocity point in the water, their means over t >= 0.5 s (measured 977.5
+// a level gauge and a velocity point in the water, their means over t >= 0.5 s (measured 966.5
 // Pa against rho0 g H = 981, 0.09998 m, |v| below 0.006 m/s). Catches: a sensor without the
-// Shepard normalisation or the walls' pressures (half the value on the floor), one reading the
-// wrong field, a gauge off by a layer.
+// Shepard normalisation (half the value on the floor), one reading the wrong field, a gauge off
+// by a layer.
 TEST_CASE("hydrostatic tank settles to rho0 g H within 2 % (2D), as the user's probes read it too", "[validation][hydrostatic]") {
   const auto r = run_case("hydrostatic-tank",
                           {{"dx", "0.005"}, {"t_end", "1.0"},
