@@ -20,6 +20,18 @@ import numpy as np
 from sphfsi_data import read_frames, read_probes, read_reference, read_run, table1
 
 
+def save_plot(fig, ax, path, xlabel, ylabel, title):
+    """Labels, grid and legend of a one-axes figure, written to path and closed."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def plot_probes(run_dir, run, probes):
     names = [n for n in probes if n != "t"]
     fig, axes = plt.subplots(len(names), 1, figsize=(7, 2.2 * len(names)), sharex=True, squeeze=False)
@@ -63,14 +75,8 @@ def plot_dam_break(run_dir, run, probes):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for name in sensors:
             ax.plot(probes["t"] * np.sqrt(g / H), probes[name] / (rho0 * g * H), label=name[:-3])
-        ax.set_xlabel(r"$t\sqrt{g/H}$")
-        ax.set_ylabel(r"$p / (\rho_0 g H)$")
-        ax.grid(alpha=0.3)
-        ax.legend()
-        ax.set_title(f"Dam break: pressure sensors (H = {H} m, dx = {p['dx']} m)")
-        fig.tight_layout()
-        fig.savefig(os.path.join(run_dir, "pressures.png"), dpi=120)
-        plt.close(fig)
+        save_plot(fig, ax, os.path.join(run_dir, "pressures.png"), r"$t\sqrt{g/H}$", r"$p / (\rho_0 g H)$",
+                  f"Dam break: pressure sensors (H = {H} m, dx = {p['dx']} m)")
 
 
 def free_surface_profile(x, y, dx):
@@ -177,14 +183,8 @@ def plot_plate_under_load(run_dir, run, probes):
         ax.plot(fem[:, 0], fem[:, 1], "r--", label="linear-elastic FEM (analysis/plate_fem.py)")
     except OSError:
         pass
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("tip $u_y$ [m]")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    ax.set_title(f"Plate under a body force of {load:g} N/kg")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "tip_history.png"), dpi=120)
-    plt.close(fig)
+    save_plot(fig, ax, os.path.join(run_dir, "tip_history.png"), "t [s]", "tip $u_y$ [m]",
+              f"Plate under a body force of {load:g} N/kg")
 
 
 # The curves of the elastic gate's tip (reference/antoci_elastic_gate); the experiment first.
