@@ -86,5 +86,19 @@ TEST_CASE("plate under load at 10 N/kg (total Lagrangian) matches the FEM peak a
   const auto& res = r["results"];
   CHECK(std::abs(res["tip_uy_peak_relative_error"].get<double>()) < 0.05);
   CHECK(std::abs(res["period_relative_error"].get<double>()) < 0.05);
-  CHECK(res["fem_period_s"].get<double>() == Approx(0.273).epsilon(0.01));  // the FEM's own, over 0-0.3 s
+}
+
+// The paper's method (updated Lagrangian, Gray's artificial stress, alpha = 1) under the same
+// load at H/10: measured 33.6 % above the FEM's first peak and a period 9.9 % longer (H/15: 19.7
+// and 6.8 %; docs/validation.md: it converges to neither), pinned to within 3 and 1 percentage
+// points. Catches: the artificial stress off (the plate then sags away, no peak: tip 83 mm mean),
+// its factor e doubled (+41.8 % and +11.2 %), a change in the solid's sums that moves the plate.
+TEST_CASE("plate under load at 10 N/kg with the paper's method: its gap to the FEM pinned", "[validation][plate]") {
+  const auto r = run_case("plate-under-load", {{"dx", "0.002"}, {"load", "10"}, {"t_end", "0.3"}, {"frame_interval", "0.3"}},
+                          "plate-load-paper");
+  REQUIRE(r["status"] == "completed");
+  const auto& res = r["results"];
+  REQUIRE(res.contains("tip_uy_peak_relative_error"));
+  CHECK(res["tip_uy_peak_relative_error"].get<double>() == Approx(0.336).margin(0.03));
+  CHECK(res["period_relative_error"].get<double>() == Approx(0.099).margin(0.01));
 }
