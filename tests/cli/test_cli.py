@@ -232,6 +232,43 @@ class Divergence(unittest.TestCase):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
+class ReproduceDocs(unittest.TestCase):
+    def test_numbers_compared_with_the_docs(self):
+        # One tiny dam break quoted in a document of the test's own: the number as the run gives
+        # it (to 3 digits) agrees, one less than a unit of its last digit off still agrees, two
+        # units off does not, and neither does a quote whose text the document lacks.
+        tmp = tempfile.mkdtemp(prefix="sphfsi-reproduce-")
+        try:
+            script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "reproduce-docs")
+            out = os.path.join(tmp, "first")
+            self.assertEqual(run("run", "dam-break", *TINY, "--out", out).returncode, 0)
+            with open(os.path.join(out, "run.json")) as f:
+                z = json.load(f)["results"]["front_Z_final"]
+            doc = os.path.join(tmp, "doc.md")
+            with open(doc, "w") as f:
+                f.write(f"the front ends at Z = {z:.3f}\n")
+
+            def check(value, text):
+                registry = os.path.join(tmp, "reproduce.toml")
+                with open(registry, "w") as f:
+                    f.write(f'[[run]]\nname = "tiny"\ncommand = "dam-break {" ".join(TINY[:-2])}"\n'
+                            f'document = "{doc}"\ncommit = "test"\n'
+                            f'quotes = [{{ key = "results.front_Z_final", value = "{value}", text = "{text}" }}]\n')
+                return subprocess.run([sys.executable, script, "--registry", registry, "--sphfsi", SPHFSI,
+                                       "--out", os.path.join(tmp, "runs"), "--threads", "1"],
+                                      capture_output=True, text=True, timeout=300)
+            quoted = f"{z:.3f}"
+            self.assertEqual(check(quoted, f"Z = {quoted}").returncode, 0)
+            import math
+            self.assertEqual(check(f"{math.floor(z * 1000) / 1000:.3f}", f"Z = {quoted}").returncode, 0)  # under one unit
+            off = check(f"{round(z, 3) + 0.002:.3f}", f"Z = {quoted}")
+            self.assertEqual(off.returncode, 1, off.stdout + off.stderr)
+            self.assertIn("DIFFERS", off.stdout)
+            self.assertEqual(check(quoted, "Z = 9.999").returncode, 1)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 class Interrupt(unittest.TestCase):
     def test_sigint_and_sigterm_stop_cleanly(self):
         import signal
