@@ -1,7 +1,6 @@
 #include "cases/user_probes.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -84,9 +83,8 @@ template <int D> void add_user_probes(Scene<D>& s, const std::string& spec) {
       throw InputError(where + kind + " takes " + std::to_string(wanted) + " numbers in " + std::to_string(D) + "D (" +
                        (kind == "pressure" ? (D == 2 ? "x, y, size_x, size_y" : "x, y, z, size_x, size_y, size_z")
                                            : kind == "level" ? "x" : (D == 2 ? "x, y" : "x, y, z")) + ")");
-    Vec<D> x = Vec<D>::Zero();
-    for (int d = 0; d < D && kind != "level"; ++d) x[d] = args[std::size_t(d)];
-    if (kind == "level") x[0] = args[0], x[up_axis<D>] = s.domain_min[up_axis<D>];
+    Vec<D> x = s.domain_min;  // a level gauge's point: x and the domain's bottom
+    for (int d = 0; d < (kind == "level" ? 1 : D); ++d) x[d] = args[std::size_t(d)];
     if ((x.array() < s.domain_min.array()).any() || (x.array() > s.domain_max.array()).any())
       throw InputError(where + "the point is outside the domain");
     auto add_column = [&](const std::string& column, std::function<Real(const ProbeContext<D>&)> f) {
@@ -94,29 +92,28 @@ template <int D> void add_user_probes(Scene<D>& s, const std::string& spec) {
       s.probes.push_back({column, std::move(f)});
     };
     const auto W = scene_kernel(s);
-    const Real support = 2.0 * s.options.smoothing_length, full = 1.0;  // a filled support weighs 1
+    const Real support = 2.0 * s.options.smoothing_length;
     const auto fluid = [](Kind k) { return k == Kind::fluid; };
     if (kind == "level") {
       add_column(name + "_m", water_level_probe<D>(args[0], s.spacing));
     } else if (kind == "pressure") {
       // Sample points about a half spacing apart (one along an axis of zero extent) over the
       // sensor's box.
-      std::array<int, D> n{};
       std::vector<Vec<D>> points(1, x);
       for (int d = 0; d < D; ++d) {
         const Real size = args[std::size_t(D + d)];
         if (!(size >= 0.0)) throw InputError(where + "the sensor's extents must not be negative");
-        n[d] = std::max(1, int(std::ceil(size / (0.5 * s.spacing) - 1e-9)) + 1);
+        const int n = int(std::ceil(size / (0.5 * s.spacing) - 1e-9)) + 1;
         std::vector<Vec<D>> spread;
         for (const auto& q : points)
-          for (int k = 0; k < n[d]; ++k) {
+          for (int k = 0; k < n; ++k) {
             Vec<D> r = q;
-            if (n[d] > 1) r[d] += size * (Real(k) / Real(n[d] - 1) - 0.5);
+            if (n > 1) r[d] += size * (Real(k) / Real(n - 1) - 0.5);
             spread.push_back(r);
           }
         points = std::move(spread);
       }
-      add_column(name + "_Pa", [W, support, full, points, fluid](const ProbeContext<D>& c) {
+      add_column(name + "_Pa", [W, support, points, fluid](const ProbeContext<D>& c) {
         Real total = 0.0;
         for (const auto& q : points) {
           const auto [sum, weight] = kernel_sums(c, W, support, q, fluid, [&](Index i) { return c.pressure[i]; });
@@ -127,9 +124,9 @@ template <int D> void add_user_probes(Scene<D>& s, const std::string& spec) {
     } else {
       const char* axes[] = {"u", "v", "w"};
       for (int d = 0; d < D; ++d)
-        add_column(name + "_" + axes[d] + "_mps", [W, support, full, x, d, fluid](const ProbeContext<D>& c) {
+        add_column(name + "_" + axes[d] + "_mps", [W, support, x, d, fluid](const ProbeContext<D>& c) {
           const auto [sum, weight] = kernel_sums(c, W, support, x, fluid, [&](Index i) { return c.velocity[i][d]; });
-          return weight < 0.5 * full ? 0.0 : sum / weight;
+          return weight < 0.5 ? 0.0 : sum / weight;  // a filled support weighs about 1
         });
     }
   }

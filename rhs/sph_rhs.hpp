@@ -122,9 +122,9 @@ template <int D> class SphRhs final : public OdeSystem {
   /// A free solid particle with no particle of its own body within `distance` (times the
   /// solid's spacing) at y's positions has broken away from its body. How many there are, the
   /// first of them and its nearest particle of its body, in spacings. Candidates come from the
-  /// neighbour list (every pair within the kernel's support when it was checked); a particle
-  /// with none there is checked against its whole body, so a list a step old cannot report a
-  /// separation that is not there.
+  /// neighbour list's solid stretch (every pair within the kernel's support when it was
+  /// checked); a particle with none there is checked against its whole body, so a list a step
+  /// old cannot report a separation that is not there.
   struct Separation {
     Index count = 0;
     Index particle = -1;
@@ -139,7 +139,8 @@ template <int D> class SphRhs final : public OdeSystem {
     for (Index i = scene_.solid_begin; i < scene_.clamp_begin; ++i) {
       const Vec<D> ri = at(i);
       auto near = [&](Index j) { return j != i && P.body[j] == P.body[i] && (at(j) - ri).squaredNorm() <= d2; };
-      if (std::any_of(neighbors_.begin(i), neighbors_.end(i), near)) continue;
+      const Index* solid = std::lower_bound(neighbors_.begin(i), neighbors_.end(i), scene_.solid_begin);
+      if (std::any_of(solid, neighbors_.end(i), near)) continue;
       Real nearest2 = std::numeric_limits<Real>::infinity();
       for (Index j = scene_.solid_begin; j < layout_.n_moving; ++j)
         if (j != i && P.body[j] == P.body[i]) nearest2 = std::min(nearest2, (at(j) - ri).squaredNorm());

@@ -1,5 +1,4 @@
 #include "src/app/sweep.hpp"
-#include "src/io/reference_data.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -22,6 +21,7 @@
 #include "src/app/runner.hpp"
 #include "src/io/case_file.hpp"
 #include "src/io/checkpoint.hpp"
+#include "src/io/reference_data.hpp"
 #include "src/io/run_record.hpp"
 
 extern char** environ;

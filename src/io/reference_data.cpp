@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
-#include <utility>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace sphfsi {
 
