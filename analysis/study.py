@@ -79,7 +79,7 @@ def integrators_for(case, subset=""):
 ADAPTIVE = {spec for _, spec, *_ in INTEGRATORS if spec.startswith(("erk:", "ark:")) and spec != "erk:CarpenterKennedy2N54"}
 # Multi-rate integrators for fluid-solid cases, the solid with as many fast steps as its limit needs:
 # the sub-cycled pc, and ARKode's MRIStep (third order, its fast steps stable to a larger CFL number,
-# docs/performance.md). Their fixed steps are the fluid's, so their ladders reach further.
+# docs/performance.md, "MRIStep's own inner stepper"). Their fixed steps are the fluid's, so their ladders reach further.
 MULTIRATE = [("pc-multirate", ["integrator=pc", "substeps=0"], [1.2, 0.8, 0.4, 0.2]),
              ("mri", ["integrator=mri:ARKODE_MRI_GARK_ERK33a", "substep_cfl=0.9"], [2.4, 1.6, 1.2, 0.8])]
 CFL_LADDER = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]

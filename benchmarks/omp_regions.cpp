@@ -1,6 +1,6 @@
 // Where a run's threads wait: each OpenMP parallel region's wall time against the work its
 // threads did, for the small scenes whose two-thread speed-up a profile alone does not explain
-// (docs/performance.md, ninth round). Loaded into sphfsi with LD_PRELOAD by omp_regions.py,
+// (docs/performance.md, "Running the benchmarks"). Loaded into sphfsi with LD_PRELOAD by omp_regions.py,
 // which names the regions; at exit it writes one line per region (outlined function), to the
 // file $SPHFSI_OMP_REGIONS:
 //   offset_in_executable calls wall_s busiest_thread_s all_threads_s start_lag_s

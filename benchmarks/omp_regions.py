@@ -9,7 +9,7 @@ calls, wall [s], the busiest thread's time [s], all threads' time [s], the imbal
 (busiest / mean thread time - 1), the mean start lag per call [us] and the function the region
 belongs to (by addr2line). Wall time above the busiest thread's is the region's start and join;
 busiest above the mean is load imbalance. --quiet, --no-plot and --overwrite are the caller's to
-give. docs/performance.md, ninth round, has what it showed.
+give. docs/performance.md, "Running the benchmarks".
 """
 import argparse
 import os

@@ -88,7 +88,7 @@ BENCHMARKS = {
         # The explicit schemes take the barrier explicitly, at its stable rule (dt_b from the step).
         ("bs3", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + bs3_at(0.7) + ["barrier_dt=stable"]),
         # MRIStep, the fluid at twice its pc CFL step (3.9e-5 s lost a gate particle at 0.29 s), the
-        # gate's fast steps at CFL 0.9 (docs/performance.md, thirteenth round).
+        # gate's fast steps at CFL 0.9 (README, `mri:COUPLING`).
         ("mri", "elastic-gate", GATE_SPHINXSYS + FULL_GATE + MRI + ["dt=2.6e-5", "barrier_dt=stable"]),
     ],
     "gate-paper": [

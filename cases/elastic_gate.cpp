@@ -38,8 +38,8 @@ void declare(Parameters& p) {
   p.set_default("dx", "0.001");
   // The paper's single-rate dt = 3e-6 (substeps=1 dt=3e-6) is the reference; by default the
   // fluid steps 5e-6 and the gate sub-cycles as its own limit needs (twice at the paper's
-  // set-up; docs/performance.md: the same tip RMSE against the experiment within 0.13 mm, 1.7x
-  // fewer fluid evaluations).
+  // set-up; docs/integrators.md, "What to use": the same tip RMSE against the experiment within
+  // 0.13 mm, with fewer fluid evaluations).
   p.set_default("dt", "5e-6");
   p.set_default("substeps", "0");
   p.set_default("t_end", "0.4");

@@ -144,7 +144,7 @@ struct ArkodeMri::Impl : ArkodeErrors {
     const int s = inner.stages();
     // A stage's rate is completed with the forcing at its time in the pass that next reads it
     // (the next stage's state, or the step's update): one pass over the fast part per stage, not
-    // two (bit-identical; docs/performance.md, seventeenth round). Each pass sums several
+    // two (bit-identical; docs/performance.md, "MRIStep's own inner stepper"). Each pass sums several
     // values per component, so the gate's few thousand are worth a team (`terms`).
     double tau_last = 0.0;  // the forcing's time of the stage last evaluated
     for (int n = 0; n < steps; ++n) {

@@ -95,8 +95,8 @@ inline constexpr bool has_interact =
 
 /// Where the neighbours of a list [first, last) sorted by index reach `index`. Scanned back from
 /// the end, for the few at the tail (a fluid particle's walls and solid): two bisections per
-/// particle, whose branches the CPU mispredicts, took about a tenth of the symmetric sweep's
-/// first version in the profile (docs/performance.md, fourteenth round).
+/// particle, whose branches the CPU mispredicts, were a visible share of the symmetric sweep
+/// in its profile (docs/performance.md, "Symmetric sweeps").
 inline const Index* tail_from(const Index* first, const Index* last, Index index) {
   while (last != first && last[-1] >= index) --last;
   return last;
@@ -108,9 +108,7 @@ inline const Index* tail_from(const Index* first, const Index* last, Index index
 /// subtract, square root, kernel, division), N pairs per chain divide their number by N, and no
 /// branch on whether a neighbour is inside lets the CPU overlap them. Each lane is rounded as the
 /// scalar operations would round it (no fused operations, the same order), so every width gives
-/// the same bits. One neighbour a step was 1.2x slower than two (docs/performance.md, ninth
-/// round); four in AVX2's registers made the dam breaks 1.07-1.10x faster than two (eighteenth
-/// round).
+/// the same bits (docs/performance.md, "Pair geometry in lanes").
 template <int D, int N, class Smoothing>
 std::size_t inside_support_lanes(Index i, const Index* js, std::ptrdiff_t count, const Smoothing& kernel,
                                  const ParticleFields<D>& f, std::vector<NeighborGeom<D>>& inside) {
@@ -174,9 +172,8 @@ template <int D, class Smoothing>
 
 /// inside_support_lanes four lanes at a time where the processor has AVX2 and the neighbours
 /// fill two steps or more, else in SSE2's two (every x86-64 processor has SSE2). The short
-/// ranges (a fluid particle's walls, the gate's fluid neighbours) ran slower in four: the 40k
-/// dam break's gather of the walls took 0.19 s against 0.11 s (docs/performance.md, eighteenth
-/// round).
+/// ranges (a fluid particle's walls, the gate's fluid neighbours) ran slower in four
+/// (docs/performance.md, "Pair geometry in lanes").
 template <int D, class Smoothing>
 std::size_t inside_support(Index i, const Index* js, std::ptrdiff_t count, const Smoothing& kernel,
                            const ParticleFields<D>& f, std::vector<NeighborGeom<D>>& inside) {
@@ -261,8 +258,8 @@ const NeighborGeom<D>* pairs_of(HeldPairs<D>* held, Index i, Listed listed, cons
 /// Sums the terms over the neighbours in `from` of particles [begin, end), then stores them.
 /// Two loops per particle: the first computes the geometry of every neighbour inside the
 /// support (inside_support); the second applies the terms, whose sums onto i are the only chain
-/// from one neighbour to the next. One loop doing both was about 9 % slower on one thread
-/// (docs/performance.md). A store with start(i, acc) gives the sums their starting values (the
+/// from one neighbour to the next; one loop doing both was slower (docs/performance.md, "Pair
+/// geometry in lanes"). A store with start(i, acc) gives the sums their starting values (the
 /// symmetric sweep's pair sums), others start from zero.
 // flatten: every term inlined into the loop (GCC otherwise calls some, e.g. the solid stress
 // force, out of line per pair). With `held`, the pairs come from there (HeldPairs), not from
@@ -277,10 +274,9 @@ template <int D, class Smoothing, class Store, class... Terms>
   // Each thread starts on its own contiguous block with about equal numbers of listed pairs
   // (particles differ in neighbour count; walls far from water have none): close to the block
   // the unpacking's static loops had it write, so it reads its particles' fields from its own
-  // core's cache. Then it helps with the other blocks (BlockSchedule). 1.1-1.15x on two threads
-  // against dynamic chunks of 128, which scattered each thread over the whole range
-  // (docs/performance.md, eleventh round). Each i is computed alone, so the sharing does not
-  // change the results.
+  // core's cache. Then it helps with the other blocks (BlockSchedule); dynamic chunks scattered
+  // each thread over the whole range (docs/performance.md, "Thread schedules"). Each i is
+  // computed alone, so the sharing does not change the results.
   const int threads = omp_get_max_threads();
   BlockSchedule schedule(threads, [&](int t, int blocks) { return pair_balanced_split(neighbors, begin, end, t, blocks); }, 64);
 #pragma omp parallel

@@ -299,8 +299,8 @@ template <int D> class SphRhs final : public OdeSystem {
       stress = true;
     }
     const Index begin = layout_.solid_begin, end = stress ? layout_.n_moving : begin;
-    // One region for all loops (they write disjoint parts of y_out): docs/performance.md, ninth
-    // round. Eq. 28 costs tens of operations a particle: worth a team for any solid.
+    // One region for all loops (they write disjoint parts of y_out; docs/performance.md, "Fewer
+    // parallel regions"). Eq. 28 costs tens of operations a particle: worth a team for any solid.
 #pragma omp parallel if (stress || worth_a_team(component_count(part)))
     {
       for (const ComponentRange& range : part) {
@@ -419,7 +419,7 @@ template <int D> class SphRhs final : public OdeSystem {
     const Real* inv_barrier_step = &barrier_inv_step_;
     const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
     // The fluid's pairs with each other evaluated once for both particles (half the work;
-    // docs/performance.md, fourteenth round), those with walls and solid from the fluid's side.
+    // docs/performance.md, "Symmetric sweeps"), those with walls and solid from the fluid's side.
     if (s.has_fluid()) passes_.push_back(make_pass_of<SymmetricTermsPass, D>(
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when(Term::continuity, Continuity<D>{}),
@@ -517,7 +517,7 @@ template <int D> class SphRhs final : public OdeSystem {
 
   /// unpack() of particles [begin, end) only (the fast part reads the solid alone). One parallel
   /// region whose loops meet at barriers: a region costs a few microseconds to start and join,
-  /// as much as a small scene's work in it (docs/performance.md, ninth round).
+  /// as much as a small scene's work in it (docs/performance.md, "Fewer parallel regions").
   void unpack(const Real* y, Index begin, Index end) {
     const Index F = layout_.solid_begin, M = layout_.n_moving;
     fields_.rho = y + layout_.density_offset();

@@ -12,7 +12,7 @@
 // sums are so taken in an order fixed by the state alone (the slabs come from the current
 // positions, not from those at the neighbour list's build), and a resumed run repeats them.
 // Owning pairs by slab instead needed a filter of each list, which cost as much as the
-// evaluations it saved (docs/performance.md, fourteenth round).
+// evaluations it saved (docs/performance.md, "Symmetric sweeps").
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -148,7 +148,7 @@ template <int D> std::pair<const Index*, const Index*> evaluated_by(Index i, Ind
 /// pair once, onto sums[slabs.slot(i)] for both of its particles (set to zero first). Stored in
 /// slab order, so two threads' slabs hold their sums in separate cache lines: in particle order
 /// the particles of neighbouring slabs share lines (a lattice stored row by row), and two
-/// threads writing them were slower than one (docs/performance.md, fourteenth round). The terms'
+/// threads writing them were slower than one (docs/performance.md, "Symmetric sweeps"). The terms'
 /// pair rates must have the form of PairFlux, unless a term says it does not act between
 /// particles of one kind. Particles from held_from on evaluate no pairs: a pair of two of them
 /// is skipped, one with a particle below held_from is evaluated by that one as before. With
@@ -171,9 +171,9 @@ template <int D, class Smoothing, class... Terms>
   const Index slab_count = slabs.count();
   // Round r's slabs are k = r + 3 m. Each thread starts on its own run of them, about an equal
   // share of the round's particles and so the same stretch of the range in every round: it sums
-  // onto the particles it summed onto in the round before, in its own core's cache (1.08x on two
-  // threads against one slab at a time from a shared counter; docs/performance.md, sixteenth
-  // round). Then it helps with the others' runs. Which thread takes a slab does not change the
+  // onto the particles it summed onto in the round before, in its own core's cache, which one slab
+  // at a time from a shared counter did not (docs/performance.md, "Thread schedules"). Then it
+  // helps with the others' runs. Which thread takes a slab does not change the
   // order of any particle's sums, which the rounds fix.
   const int threads = omp_get_max_threads();
   // The particles of slab k that evaluate pairs: its first ones (index order), below held_from.

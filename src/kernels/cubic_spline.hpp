@@ -21,9 +21,9 @@ template <int D> struct CubicSpline : RadialKernel<CubicSpline<D>> {
   /// The kernel's shape w(R) and dw/dR, without the normalisation; T is Real or Lanes<N>.
   template <class T> static void shape(const T& R, T& w, T& dw_dR) {
     // Both pieces as one expression, 0.25 (2-R)+^3 - (1-R)+^3, without branches: in a flow that
-    // has mixed, which piece a pair falls in is random and a branch mispredicts (1.2-1.4x per
-    // pair with the viscosity's, docs/performance.md). max(x, 0) is written (x + |x|) / 2 (exact)
-    // because GCC turns std::max here back into a branch.
+    // has mixed, which piece a pair falls in is random and a branch mispredicts
+    // (docs/performance.md, "The kernel and the artificial viscosity without branches").
+    // max(x, 0) is written (x + |x|) / 2 (exact) because GCC turns std::max here back into a branch.
     using std::abs;
     const T a2 = 2.0 - R, a1 = 1.0 - R;
     const T q2 = 0.5 * (a2 + abs(a2)), q1 = 0.5 * (a1 + abs(a1));
