@@ -3,7 +3,8 @@
 
 Writes PNG files into RUN_DIR: the probe histories (every case), and per case
 dam-break: surge front against Martin & Moyce (1952) and Koshizuka & Oka (1996);
-gate-flow: free-surface profiles at t = 0, 0.05, 0.1, 0.2 s;
+gate-flow: water depth along x at t = 0, 0.05, 0.1, 0.2 s and the gauges and the front against t,
+both against the interFoam VOF reference (reference/gate_flow_vof);
 hydrostatic-tank: bottom pressure against rho0 g H;
 elastic-gate: the tip displacement against the experiment and other codes, and particle
 snapshots (by body and by pressure) every 0.08 s as the paper's Fig. 8.
@@ -17,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from sphfsi_data import read_frames, read_probes, read_reference, read_run, table1
+from sphfsi_data import PROFILE_X, gauge_depth, read_frames, read_probes, read_reference, read_run, table1
 
 
 def save_plot(fig, ax, path, xlabel, ylabel, title):
@@ -79,20 +80,15 @@ def plot_dam_break(run_dir, run, probes):
                   f"Dam break: pressure sensors (H = {H} m, dx = {p['dx']} m)")
 
 
-def free_surface_profile(x, y, dx):
-    """Highest particle in each bin of width 2 dx along x."""
-    bins = np.arange(x.min(), x.max() + 2 * dx, 2 * dx)
-    idx = np.digitize(x, bins)
-    xs, ys = [], []
-    for k in np.unique(idx):
-        sel = idx == k
-        xs.append(x[sel].mean())
-        ys.append(y[sel].max())
-    return np.array(xs), np.array(ys)
-
-
 def plot_gate_flow(run_dir, run, probes):
+    """Water depth along x at t = 0, 0.05, 0.1, 0.2 s against the VOF reference (where the run is
+    its set-up), the particles at those times, and the gauges and the front against t."""
     dx = run["parameters"]["dx"]
+    vof_file = run.get("results", {}).get("vof_reference", "")
+    vof = vof_file.endswith(".csv")
+    if vof:
+        _, series = read_reference(vof_file)
+        columns, profiles = read_reference(vof_file.replace("_series.csv", "_profiles.csv"))
     wanted = [0.0, 0.05, 0.1, 0.2]
     fig, axes = plt.subplots(2, 1, figsize=(8, 7))
     done = set()
@@ -103,23 +99,37 @@ def plot_gate_flow(run_dir, run, probes):
         done.add(match[0])
         fluid = f["kind"] == 0
         x, y = f["position"][fluid, 0], f["position"][fluid, 1]
-        xs, ys = free_surface_profile(x, y, dx)
-        axes[0].plot(xs, ys, label=f"t = {t:.2f} s")
+        depth = gauge_depth(x, f["mass"][fluid] / f["density"][fluid], PROFILE_X)
+        line, = axes[0].plot(PROFILE_X, depth, label=f"sphfsi, t = {t:.2f} s")
+        name = f"depth_t{match[0]:g}_m"
+        if vof and name in columns:
+            axes[0].plot(profiles[:, 0], profiles[:, columns.index(name)], "--", color=line.get_color(),
+                         label=f"VOF, t = {t:.2f} s")
         if t == 0.0:
             walls = f["kind"] == 1
             axes[1].scatter(f["position"][walls, 0], f["position"][walls, 1], s=1, c="0.5")
         axes[1].scatter(x, y, s=1, label=f"t = {t:.2f} s")
-    axes[0].set_ylabel("free surface y [m]")
-    axes[0].set_title("Flow under a rigid gate: free-surface profiles (highest particle per 2dx bin)")
+    axes[0].set_ylabel("water depth (8 mm hat window) [m]")
+    axes[0].set_title("Flow under a rigid gate: water depth along x" + (" (dashed: interFoam VOF)" if vof else ""))
     axes[1].set_xlabel("x [m]")
     axes[1].set_ylabel("y [m]")
     axes[1].set_aspect("equal")
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(markerscale=5)
+        ax.legend(markerscale=5, fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "free_surface_profiles.png"), dpi=120)
     plt.close(fig)
+    if not vof:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k, (column, label) in enumerate([("gauge_x0.05_depth_m", "gauge x = 0.05 m"), ("gauge_x0.09_depth_m", "gauge x = 0.09 m"),
+                                         ("surge_front_m", "surge front")]):
+        offset = 0.5 * dx if column == "surge_front_m" else 0.0
+        line, = ax.plot(probes["t"], probes[column] + offset, label=f"sphfsi, {label}")
+        ax.plot(series[:, 0], series[:, 1 + k], "--", color=line.get_color(), label=f"VOF, {label}")
+    save_plot(fig, ax, os.path.join(run_dir, "gate_flow_vof.png"), "t [s]", "[m]",
+              f"Gate flow against the VOF reference (dx = {dx} m; front: foremost particle + dx/2)")
 
 
 def plot_hydrostatic(run_dir, run, probes):

@@ -69,6 +69,19 @@ def table2():
             for r in read_table("paper_tables/table2_gate_stiffness.csv")}
 
 
+GAUGE_HALF_WIDTH = 0.008  # [m] the gate-flow gauges' hat window, as cases/gate_flow.cpp's
+PROFILE_X = np.arange(0.0, 0.7005, 0.001)  # where depth profiles are read [m]
+
+
+def gauge_depth(x, volume, at, half_width=GAUGE_HALF_WIDTH):
+    """The depth at x = at through a hat window of half-width b, sum V_i (1 - |x_i - at| / b)+ / b
+    over particles (or cells, with V their water volume): the gate-flow case's gauges and the VOF
+    reference's (analysis/gate_flow_vof.py). `at` may be an array."""
+    at = np.atleast_1d(at)
+    w = np.clip(1.0 - np.abs(x[None, :] - at[:, None]) / half_width, 0.0, None)
+    return w @ volume / half_width
+
+
 def run_member(sphfsi, case, folder, integrator, sets, threads=1):
     """Runs one member of a study (`sphfsi run CASE`) into folder, unless its run.json already
     says completed (studies resume). sets: a list of 'key=value'. Returns the folder."""

@@ -31,6 +31,7 @@ void declare_common_parameters(Parameters& p) {
   p.real("cfl", 0.2, "", "C_cfl of the step limit dt <= C_cfl h / (c0 + |v|max)", C::positive);
   p.real("substep_cfl", 0.35, "", "C_cfl of the multi-rate solid sub-steps when substeps=0 (the paper's dt = 3e-6 s is 0.35 for its gate)", C::positive);
   p.real("alpha", 0.1, "", "Monaghan artificial viscosity coefficient (Eq. 22); 0 switches it off", C::non_negative);
+  p.real_or_auto("wall_alpha", std::nullopt, "", "artificial viscosity coefficient of fluid-wall pairs; auto: alpha (the paper's); 0: the fluid slips along the walls as far as this term goes", C::non_negative);
   p.real("rho0", 1000.0, "kg/m^3", "fluid rest density", C::positive);
   p.real("beta", 2e6, "Pa", "fluid compressibility modulus, c0^2 = beta / rho0 (Eq. 20)", C::positive);
   p.real_or_auto("c0", std::nullopt, "m/s", "fluid sound speed; overrides beta when set");
@@ -51,6 +52,8 @@ template <int D> void setup_sph(Scene<D>& s, const Parameters& p) {
   s.options.kernel = p.get_text("kernel") == "wendland" ? KernelKind::wendland_c2 : KernelKind::cubic_spline;
   s.options.smoothing_length = p.get_real("h_factor") * dx;
   s.options.alpha = p.get_real("alpha");
+  const auto wall_alpha = p.get_real_or_auto("wall_alpha");
+  s.options.wall_alpha = wall_alpha ? *wall_alpha : s.options.alpha;
   s.options.xsph_epsilon = p.get_real("xsph_epsilon");
   s.options.free_surface_threshold = p.get_real("free_surface_threshold");
   s.options.neighbor_skin = p.get_real("skin") * 2.0 * s.options.smoothing_length;
@@ -59,7 +62,7 @@ template <int D> void setup_sph(Scene<D>& s, const Parameters& p) {
   s.gravity = Vec<D>::Zero();
   s.gravity[up_axis<D>] = -p.get_real("gravity");
   s.terms.insert(p.get_text("density") == "summation" ? Term::density_summation : Term::continuity);
-  if (s.options.alpha > 0.0) s.terms.insert(Term::artificial_viscosity);
+  if (s.options.alpha > 0.0 || s.options.wall_alpha > 0.0) s.terms.insert(Term::artificial_viscosity);
   if (s.options.xsph_epsilon > 0.0) s.terms.insert(Term::xsph);
   if (p.get_real("gravity") != 0.0) s.terms.insert(Term::gravity);
 }

@@ -66,17 +66,11 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
   nlohmann::json r = {{"front_Z_final", Z.back()}, {"front_T_final", T.back()}};
   try {
     const auto mm = read_reference("dam_break_2d/surge_front_martin_moyce1952_n2_2_a2.25in.csv");
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t k = 0; k < mm.values[0].size(); ++k) {
-      const double Tk = mm.values[0][k];
-      if (Tk > T.back() || interpolate(T, Z, Tk) > 0.95 * L / a) continue;
-      sum += sq(interpolate(T, Z, Tk) - mm.values[1][k]);
-      ++n;
-    }
-    if (n > 0) {
-      r["front_rmse_Z_martin_moyce"] = std::sqrt(sum / n);
-      r["front_rmse_points"] = n;
+    const Misfit m = misfit(T, Z, mm.values[0], mm.values[1],
+                            {.to = T.back(), .keep = [&](double, double z) { return z <= 0.95 * L / a; }});
+    if (m.points > 0) {
+      r["front_rmse_Z_martin_moyce"] = m.rmse;
+      r["front_rmse_points"] = m.points;
     }
   } catch (const std::exception& e) {
     r["front_rmse_Z_martin_moyce"] = nullptr;

@@ -184,16 +184,9 @@ nlohmann::json results(const ProbeTable& probes, const Parameters&) {
     r[column + "_max"] = *peak;
     r[column + "_max_time"] = probes.time[std::size_t(peak - u.begin())];
     const auto exp = read_reference(std::string("antoci_elastic_gate/exp_antoci2007_") + axis + "__chrono.csv");
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t k = 0; k < exp.values[0].size(); ++k) {
-      const double t = exp.values[0][k];
-      if (t > probes.time.back()) break;
-      sum += sq(interpolate(probes.time, u, t) - exp.values[1][k]);
-      ++n;
-    }
-    if (n > 0) r[column + "_rmse"] = std::sqrt(sum / n);
-    r[column + "_rmse_points"] = n;
+    const Misfit m = misfit(probes.time, u, exp.values[0], exp.values[1], {.to = probes.time.back()});
+    if (m.points > 0) r[column + "_rmse"] = m.rmse;
+    r[column + "_rmse_points"] = m.points;
   }
   const auto pen = probes.column("penetrations");
   r["penetrations_max"] = *std::max_element(pen.begin(), pen.end());

@@ -4,9 +4,38 @@
 
 #include "cases/common.hpp"
 #include "cases/registry.hpp"
+#include "src/io/reference_data.hpp"
 
 namespace sphfsi {
 namespace {
+
+// The VOF reference (analysis/gate_flow_vof.py, interFoam on its finest mesh) of this set-up, and
+// its gauges: the water's depth averaged over x with a hat window of half-width 8 mm.
+constexpr const char* vof_series = "gate_flow_vof/vof_cell0.625mm_series.csv";
+constexpr Real gauge_half_width = 0.008;
+struct Gauge {
+  Real x;
+  const char* name;
+};
+constexpr Gauge gauges[] = {{0.05, "gauge_x0.05"}, {0.09, "gauge_x0.09"}};
+
+/// sum V_i (1 - |x_i - x| / b)+ / b over the fluid: the depth at x, seen through the hat window.
+Real gauge_depth(const ProbeContext<2>& c, Real x) {
+  Real v = 0.0;
+  for (Index i = 0; i < c.scene.n_moving; ++i)
+    if (c.scene.particles.kind[i] == Kind::fluid)
+      v += c.scene.particles.mass[i] / c.density[i] *
+           std::max(0.0, 1.0 - std::abs(c.position[i][0] - x) / gauge_half_width);
+  return v / gauge_half_width;
+}
+
+/// Whether the parameters are the set-up the VOF reference solved (METHOD 6.1 and the defaults).
+bool vof_setup(const Parameters& p) {
+  for (const auto& [name, value] : {std::pair{"water_length", 0.1}, {"water_depth", 0.14}, {"gate_thickness", 0.005},
+                                    {"gate_gap", 0.03}, {"floor_length", 0.7}, {"gravity", 9.81}})
+    if (std::abs(p.get_real(name) - value) > 1e-12) return false;
+  return true;
+}
 
 void declare(Parameters& p) {
   using C = Parameters::Check;
@@ -56,6 +85,8 @@ Scene<2> build(const Parameters& p) {
   s.probes.push_back({"discharge_m2ps", discharge_probe<2>(x_gap, dx)});
   s.probes.push_back({"surge_front_m", [](const ProbeContext<2>& c) { return max_fluid_coordinate(c, 0); }});
   s.probes.push_back({"water_volume_m2", [](const ProbeContext<2>& c) { return fluid_volume(c); }});
+  for (const auto& g : gauges)
+    s.probes.push_back({std::string(g.name) + "_depth_m", [x = g.x](const ProbeContext<2>& c) { return gauge_depth(c, x); }});
   s.probes.push_back({"upstream_volume_m2", [x_gate](const ProbeContext<2>& c) {
                         Real v = 0.0;
                         for (Index i = 0; i < c.scene.n_moving; ++i)
@@ -68,7 +99,10 @@ Scene<2> build(const Parameters& p) {
 
 /// Volume conservation; the discharge against the sluice-gate formula q = Cd a sqrt(2 g h), h the
 /// upstream water level (Cd: the mean over t >= 0.05 s, after the start-up); and the discharge
-/// probe checked against the volume that left the reservoir (trapezoidal integral of q).
+/// probe checked against the volume that left the reservoir (trapezoidal integral of q). Against
+/// the VOF reference, over its samples from 0.05 s to the run's end: the RMS difference of the
+/// surge front (the foremost particle plus half a spacing) and of the two gauges, and the
+/// front's difference at the end (negative: sphfsi's front behind).
 nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
   const auto q = probes.column("discharge_m2ps"), h = probes.column("water_level_m");
   const auto volume = probes.column("water_volume_m2"), front = probes.column("surge_front_m");
@@ -92,6 +126,28 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
   if (n > 0) {
     r["discharge_mean_m2ps"] = q_sum / n;
     r["discharge_coefficient"] = cd_sum / n;
+  }
+  if (!vof_setup(p)) {
+    r["vof_reference"] = "not this set-up";
+    return r;
+  }
+  try {
+    const auto vof = read_reference(vof_series);  // t_s, gauge_x0.05_depth_m, gauge_x0.09_depth_m, surge_front_m, ...
+    r["vof_reference"] = vof_series;
+    const auto compare = [&](const std::string& key, std::vector<double> sph, std::size_t column, Real offset) {
+      for (auto& v : sph) v += offset;
+      const Misfit m = misfit(probes.time, sph, vof.values[0], vof.values[column],
+                              {.from = 0.05 - 1e-9, .to = probes.time.back() + 1e-9});
+      if (m.points == 0) return;
+      r["vof_" + key + "_rmse_m"] = m.rmse;
+      r["vof_" + key + "_difference_end_m"] = m.last;
+    };
+    compare("surge_front", front, 3, 0.5 * p.get_real("dx"));
+    for (std::size_t g = 0; g < 2; ++g)
+      compare(gauges[g].name, probes.column(std::string(gauges[g].name) + "_depth_m"), 1 + g, 0.0);
+  } catch (const std::exception& e) {
+    r["vof_reference"] = nullptr;
+    r["reference_error"] = e.what();
   }
   return r;
 }

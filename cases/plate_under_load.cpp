@@ -69,14 +69,9 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
       r["fem_period_s"] = fem_period;
       if (period > 0.0) r["period_relative_error"] = period / fem_period - 1.0;
     }
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t k = 0; k < probes.time.size(); ++k) {
-      if (probes.time[k] > fem.values[0].back()) break;
-      sum += sq(uy[k] - interpolate(fem.values[0], fem.values[1], probes.time[k]));
-      ++n;
-    }
-    if (n > 0) r["tip_uy_rmse_vs_fem_m"] = std::sqrt(sum / n);
+    // At the probe times (the FEM's are finer): the FEM interpolated, against the probes.
+    const Misfit m = misfit(fem.values[0], fem.values[1], probes.time, uy, {.to = fem.values[0].back()});
+    if (m.points > 0) r["tip_uy_rmse_vs_fem_m"] = m.rmse;
   } catch (const std::exception&) {
     // No FEM reference for this load: nothing to compare.
   }

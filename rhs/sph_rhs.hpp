@@ -424,7 +424,7 @@ template <int D> class SphRhs final : public OdeSystem {
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when(Term::continuity, Continuity<D>{}),
         when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
-        when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c}),
+        when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c, s.options.wall_alpha}),
         when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
         when(Term::barrier_force, BarrierOnFluid<D>{inv_barrier_step}),
         when(Term::gravity, Gravity<D>{s.gravity})));

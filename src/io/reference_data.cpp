@@ -1,6 +1,7 @@
 #include "src/io/reference_data.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -64,6 +65,22 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   const std::size_t k = std::size_t(it - x.begin());
   const double w = (xq - x[k - 1]) / (x[k] - x[k - 1]);
   return (1.0 - w) * y[k - 1] + w * y[k];
+}
+
+Misfit misfit(const std::vector<double>& t, const std::vector<double>& y, const std::vector<double>& t_ref,
+              const std::vector<double>& y_ref, const MisfitWindow& window) {
+  Misfit m;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < t_ref.size(); ++k) {
+    if (t_ref[k] < window.from || t_ref[k] > window.to) continue;
+    const double value = interpolate(t, y, t_ref[k]);
+    if (window.keep && !window.keep(t_ref[k], value)) continue;
+    m.last = value - y_ref[k];
+    sum += m.last * m.last;
+    ++m.points;
+  }
+  if (m.points > 0) m.rmse = std::sqrt(sum / m.points);
+  return m;
 }
 
 }  // namespace sphfsi

@@ -94,6 +94,7 @@ struct SphOptions {
   Real smoothing_length = 0.0;          // h [m]; with variable spacing the largest
                                         // (ParticleSet::smoothing_length holds each one's)
   Real alpha = 0.0;                     // artificial viscosity (Eq. 22)
+  Real wall_alpha = 0.0;                // its coefficient in fluid-wall pairs
   Real xsph_epsilon = 0.5;              // Eq. 41
   Real free_surface_threshold = 0.93;   // rho < threshold * rho0  =>  P = 0
   Real neighbor_skin = 0.0;             // Verlet skin [m]

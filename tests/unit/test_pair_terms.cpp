@@ -34,8 +34,9 @@ struct Rates {
   double pressure_i, pressure_j;
 };
 
-/// The rates of particle i with one term on, the particles moving at v_i and v_j.
-Rates rates_with(Term term, const Vec<2>& vi, const Vec<2>& vj) {
+/// The rates of particle i with one term on, the particles moving at v_i and v_j; j a fluid
+/// particle or, with kind_j = wall, a wall particle (at rest), the walls' viscosity wall_alpha.
+Rates rates_with(Term term, const Vec<2>& vi, const Vec<2>& vj, Kind kind_j = Kind::fluid, double wall_alpha = ALPHA) {
   Scene<2> s;
   s.case_name = "two particles";
   s.bodies = {"water"};
@@ -43,13 +44,14 @@ Rates rates_with(Term term, const Vec<2>& vi, const Vec<2>& vj) {
   s.fluid = {RHO0, C0, MU};
   s.options.smoothing_length = H;
   s.options.alpha = ALPHA;
+  s.options.wall_alpha = wall_alpha;
   s.options.xsph_epsilon = EPS;
   s.options.neighbor_skin = 0.1 * DX;
   s.terms = {term};
   s.particles.add(RI, M, RHOI, Kind::fluid, 0);
-  s.particles.add(RJ, M, RHOJ, Kind::fluid, 0);
+  s.particles.add(RJ, M, RHOJ, kind_j, 0);
   s.particles.velocity = {vi, vj};
-  s.n_moving = s.solid_begin = s.clamp_begin = 2;
+  s.n_moving = s.solid_begin = s.clamp_begin = kind_j == Kind::fluid ? 2 : 1;
   s.domain_min = Vec<2>(-5 * DX, -5 * DX);
   s.domain_max = Vec<2>(5 * DX, 5 * DX);
   SphRhs<2> rhs(s);
@@ -113,6 +115,25 @@ TEST_CASE("two particles: Monaghan's artificial viscosity (Eq. 22), approaching 
   CHECK(expected.dot(VI - VJ) < 0.0);  // it slows the approach
   const Rates receding = rates_with(Term::artificial_viscosity, VJ, VI);
   CHECK(beside_pressure(receding).norm() == Approx(0.0).margin(1e-12 * receding.acceleration.norm()));
+}
+
+TEST_CASE("a fluid-wall pair's artificial viscosity takes wall_alpha", "[sph][terms]") {
+  // The wall particle at rest: its Pi_ij with alpha replaced by wall_alpha (the paper's default
+  // is alpha; 0 lets the fluid slip). A fluid pair is not affected by wall_alpha.
+  const Vec<2> rest = Vec<2>::Zero();
+  const double eta2 = 0.01 * H * H, rho_bar = 0.5 * (RHOI + RHOJ);
+  const double mu_ij = H * VI.dot(R_IJ) / (R * R + eta2);
+  REQUIRE(mu_ij < 0.0);
+  const Vec<2> pressure_only = rates_with(Term::pressure_force, VI, rest, Kind::wall).acceleration;
+  for (const double wall_alpha : {ALPHA, 0.5 * ALPHA, 0.0}) {
+    INFO(wall_alpha);
+    const Vec<2> expected = M * wall_alpha * C0 * mu_ij / rho_bar * GRAD_W;
+    const Vec<2> viscous = rates_with(Term::artificial_viscosity, VI, rest, Kind::wall, wall_alpha).acceleration - pressure_only;
+    CHECK((viscous - expected).norm() == Approx(0.0).margin(1e-9 * std::abs(ALPHA * C0 * mu_ij / rho_bar * M) * GRAD_W.norm()));
+  }
+  const Rates fluid_pair = rates_with(Term::artificial_viscosity, VI, VJ, Kind::fluid, 0.0);
+  const Rates fluid_pair_alpha = rates_with(Term::artificial_viscosity, VI, VJ, Kind::fluid, ALPHA);
+  CHECK(fluid_pair.acceleration == fluid_pair_alpha.acceleration);
 }
 
 TEST_CASE("two particles: XSPH (Eq. 41)", "[sph][terms]") {
