@@ -9,7 +9,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "integrators/arkode_errors.hpp"
+#include "integrators/arkode_state.hpp"
 #include "integrators/arkode_stepping.hpp"
 #include "integrators/low_storage_tables.hpp"
 #include "integrators/threaded_nvector.hpp"
@@ -75,9 +75,7 @@ ARKodeButcherTable with_fsal_stage(ARKodeButcherTable t) {
 
 }  // namespace
 
-struct ArkodeErk::Impl : ArkodeErrors {
-  SUNContext context = nullptr;
-  N_Vector y = nullptr;
+struct ArkodeErk::Impl : ArkodeState {
   N_Vector atol = nullptr;
   void* mem = nullptr;
   OdeSystem* system = nullptr;
@@ -94,8 +92,6 @@ struct ArkodeErk::Impl : ArkodeErrors {
   ~Impl() {
     if (mem) ERKStepFree(&mem);
     if (atol) N_VDestroy(atol);
-    if (y) N_VDestroy(y);
-    if (context) SUNContext_Free(&context);
   }
 };
 
@@ -118,18 +114,15 @@ ArkodeErk::ArkodeErk(const std::string& table_name, const IntegratorSettings& se
     throw InputError("Butcher table " + table_name + " has no embedded method for adaptive steps: give a fixed dt");
 }
 
-ArkodeErk::~ArkodeErk() { delete impl_; }
+ArkodeErk::~ArkodeErk() = default;
 
 void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
-  delete impl_;
-  impl_ = new Impl;
+  impl_.reset();  // the previous run's ARKode memory and context first
+  impl_ = std::make_unique<Impl>();
   Impl& m = *impl_;
   m.system = &system;
   t_ = t0;
-  const auto n = sunindextype(system.size());
-  if (SUNContext_Create(nullptr, &m.context) != 0) throw std::runtime_error("SUNContext_Create failed");
-  m.y = N_VMake_Serial(n, y, m.context);  // wraps the caller's buffer, no copy
-  use_threaded_operations(m.y);            // before ERKStepCreate clones it
+  m.wrap(y, system.size());
   m.mem = ERKStepCreate(&Impl::rhs, t0, m.y, m.context);
   if (!m.mem) throw std::runtime_error("ERKStepCreate failed");
   m.check(ERKStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "SetErrHandlerFn");
@@ -147,7 +140,7 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
   if (settings_.fixed_step > 0.0) {
     m.check(ERKStepSetFixedStep(m.mem, settings_.fixed_step), "SetFixedStep");
   } else {
-    m.atol = N_VNew_Serial(n, m.context);
+    m.atol = N_VNew_Serial(sunindextype(system.size()), m.context);
     use_threaded_operations(m.atol);
     system.component_scales(N_VGetArrayPointer(m.atol));
     N_VScale(settings_.atol, m.atol, m.atol);

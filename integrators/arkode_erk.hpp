@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <string>
 
 #include "integrators/integrator.hpp"
@@ -46,7 +47,7 @@ class ArkodeErk final : public Integrator {
   bool fsal_stage_added_ = false;
   double t_ = 0.0;
   IntegratorStats resumed_stats_;  // statistics before the checkpoint this run resumed from
-  Impl* impl_ = nullptr;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace sphfsi

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "integrators/arkode_errors.hpp"
+#include "integrators/arkode_state.hpp"
 #include "integrators/arkode_stepping.hpp"
 #include "integrators/arkode_newton_krylov.hpp"
 #include "integrators/threaded_nvector.hpp"
@@ -28,9 +28,7 @@ const std::vector<ArkodeImex::Pair>& ArkodeImex::pairs() {
   return list;
 }
 
-struct ArkodeImex::Impl : ArkodeErrors {
-  SUNContext context = nullptr;
-  N_Vector y = nullptr;
+struct ArkodeImex::Impl : ArkodeState {
   N_Vector atol = nullptr;
   SUNLinearSolver linear = nullptr;
   void* mem = nullptr;
@@ -53,8 +51,6 @@ struct ArkodeImex::Impl : ArkodeErrors {
     if (mem) ARKStepFree(&mem);
     if (linear) SUNLinSolFree(linear);
     if (atol) N_VDestroy(atol);
-    if (y) N_VDestroy(y);
-    if (context) SUNContext_Free(&context);
   }
 };
 
@@ -79,22 +75,19 @@ ArkodeImex::ArkodeImex(const std::string& pair_name, const IntegratorSettings& s
   ARKodeButcherTable_Free(table);
 }
 
-ArkodeImex::~ArkodeImex() { delete impl_; }
+ArkodeImex::~ArkodeImex() = default;
 
 std::string ArkodeImex::notes() const {
   return "ImEx: " + explicit_table_ + " on f_E, " + implicit_table_ + " on f_I (Newton, SPGMR on f_I's Jacobian-times-vector)";
 }
 
 void ArkodeImex::initialize(OdeSystem& system, double t0, Real* y) {
-  delete impl_;
-  impl_ = new Impl;
+  impl_.reset();  // the previous run's ARKode memory and context first
+  impl_ = std::make_unique<Impl>();
   Impl& m = *impl_;
   m.system = &system;
   t_ = t0;
-  const auto n = sunindextype(system.size());
-  if (SUNContext_Create(nullptr, &m.context) != 0) throw std::runtime_error("SUNContext_Create failed");
-  m.y = N_VMake_Serial(n, y, m.context);  // wraps the caller's buffer, no copy
-  use_threaded_operations(m.y);            // before ARKStepCreate clones it
+  m.wrap(y, system.size());
   m.mem = ARKStepCreate(&Impl::explicit_rhs, &Impl::implicit_rhs, t0, m.y, m.context);
   if (!m.mem) throw std::runtime_error("ARKStepCreate failed");
   m.check(ARKStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "SetErrHandlerFn");

@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,7 @@ class ArkodeImex final : public Integrator {
   int order_ = 0;
   double t_ = 0.0;
   IntegratorStats resumed_stats_;
-  Impl* impl_ = nullptr;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace sphfsi

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "integrators/arkode_errors.hpp"
+#include "integrators/arkode_state.hpp"
 #include "integrators/arkode_newton_krylov.hpp"
 #include "integrators/threaded_nvector.hpp"
 
@@ -64,10 +64,8 @@ const std::vector<std::string>& ArkodeMri::coupling_names() {
   return names;
 }
 
-struct ArkodeMri::Impl : ArkodeErrors {
+struct ArkodeMri::Impl : ArkodeState {
   explicit Impl(const char* inner_table) : inner(inner_table) {}
-  SUNContext context = nullptr;
-  N_Vector y = nullptr;
   MRIStepInnerStepper inner_stepper = nullptr;
   void* mem = nullptr;  // MRIStep
   OdeSystem* system = nullptr;
@@ -192,8 +190,6 @@ struct ArkodeMri::Impl : ArkodeErrors {
     if (linear) SUNLinSolFree(linear);
     if (atol) N_VDestroy(atol);
     if (inner_stepper) MRIStepInnerStepper_Free(&inner_stepper);
-    if (y) N_VDestroy(y);
-    if (context) SUNContext_Free(&context);
   }
 };
 
@@ -217,7 +213,7 @@ ArkodeMri::ArkodeMri(const std::string& coupling_name, const IntegratorSettings&
   MRIStepCoupling_Free(c);
 }
 
-ArkodeMri::~ArkodeMri() { delete impl_; }
+ArkodeMri::~ArkodeMri() = default;
 
 bool ArkodeMri::is_imex(const std::string& coupling_name) {
   return std::any_of(std::begin(couplings), std::end(couplings),
@@ -226,8 +222,8 @@ bool ArkodeMri::is_imex(const std::string& coupling_name) {
 
 void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
   if (!system.has_fast_part()) throw InputError("the mri integrators need a system with a fast part (fluid and solid)");
-  delete impl_;
-  impl_ = new Impl(inner_table_.c_str());
+  impl_.reset();  // the previous run's ARKode memory and context first
+  impl_ = std::make_unique<Impl>(inner_table_.c_str());
   Impl& m = *impl_;
   m.system = &system;
   m.fast = system.fast_components();
@@ -236,10 +232,7 @@ void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
   m.stage.assign(y, y + system.size());
   m.substeps = settings_.substeps;
   m.t0 = t_ = t0;
-  const auto n = sunindextype(system.size());
-  if (SUNContext_Create(nullptr, &m.context) != 0) throw std::runtime_error("SUNContext_Create failed");
-  m.y = N_VMake_Serial(n, y, m.context);  // wraps the caller's buffer, no copy
-  use_threaded_operations(m.y);            // before MRIStep clones it
+  m.wrap(y, system.size());
 
   m.check(MRIStepInnerStepper_Create(m.context, &m.inner_stepper), "MRIStepInnerStepper_Create");
   m.check(MRIStepInnerStepper_SetContent(m.inner_stepper, &m), "MRIStepInnerStepper_SetContent");

@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,7 @@ class ArkodeMri final : public Integrator {
   int order_ = 0;
   double t_ = 0.0;
   IntegratorStats resumed_stats_;  // statistics before the checkpoint this run resumed from
-  Impl* impl_ = nullptr;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace sphfsi
