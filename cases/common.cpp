@@ -87,6 +87,23 @@ Real initial_density(const Scene<D>& s, const Parameters& p, const Vec<D>& x, Re
   return rho0 + pressure / sq(s.fluid.sound_speed);  // Eq. 20 inverted
 }
 
+template <int D>
+Real add_water_in_tank(Scene<D>& s, const Parameters& p, const Vec<D>& water_lo, const Vec<D>& water_hi,
+                       const Vec<D>& lo, const Vec<D>& hi, Real domain_top) {
+  const Real dx = p.get_real("dx");
+  const Real surface = std::floor(water_hi[up_axis<D>] / dx + 1e-6) * dx + 0.5 * dx;
+  const Real m = s.fluid.rest_density * std::pow(dx, D);
+  s.n_moving = add_block<D>(s.particles, water_lo, water_hi, dx, m,
+                            [&](const Vec<D>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
+  s.solid_begin = s.clamp_begin = s.n_moving;  // no solid
+  add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(p), m, s.fluid.rest_density, 1);
+  const Real margin = (wall_layers(p) + 1) * dx;
+  s.domain_min = lo - Vec<D>::Constant(margin);
+  s.domain_max = hi + Vec<D>::Constant(margin);
+  s.domain_max[up_axis<D>] = domain_top;
+  return m;
+}
+
 template <int D> Real max_fluid_coordinate(const ProbeContext<D>& c, int axis) {
   Real best = -1e300;
   for (Index i = 0; i < c.scene.n_moving; ++i)
@@ -243,6 +260,8 @@ template <int D> void add_stability_probes(Scene<D>& s) {
   template void setup_sph<D>(Scene<D>&, const Parameters&);                                    \
   template void setup_fluid<D>(Scene<D>&, const Parameters&, Real);                            \
   template Real initial_density<D>(const Scene<D>&, const Parameters&, const Vec<D>&, Real);   \
+  template Real add_water_in_tank<D>(Scene<D>&, const Parameters&, const Vec<D>&, const Vec<D>&, \
+                                     const Vec<D>&, const Vec<D>&, Real);                       \
   template Real max_fluid_coordinate<D>(const ProbeContext<D>&, int);                          \
   template Real fluid_volume<D>(const ProbeContext<D>&);                                       \
   template std::function<Real(const ProbeContext<D>&)> water_level_probe<D>(Real, Real);      \

@@ -26,6 +26,14 @@ inline int wall_layers(const Parameters& p) { return int(std::ceil(2.0 * p.get_r
 /// Initial fluid density: hydrostatic (P = rho0 g (surface - y) through the EOS) or rho0.
 template <int D> Real initial_density(const Scene<D>& s, const Parameters& p, const Vec<D>& x, Real surface);
 
+/// Water in a tank: fluid particles on the lattice of spacing dx in [water_lo, water_hi] (their
+/// density by initial_density, the surface half a spacing above the top row), the scene's moving
+/// range, then dummy walls around the open-topped box [lo, hi] (METHOD §3); the domain reaches a
+/// margin past the walls and up to domain_top. Returns the particle mass rho0 dx^D.
+template <int D>
+Real add_water_in_tank(Scene<D>& s, const Parameters& p, const Vec<D>& water_lo, const Vec<D>& water_hi,
+                       const Vec<D>& lo, const Vec<D>& hi, Real domain_top);
+
 /// Probe helpers over the fluid particles.
 template <int D> Real max_fluid_coordinate(const ProbeContext<D>& c, int axis);
 template <int D> Real fluid_volume(const ProbeContext<D>& c);

@@ -36,16 +36,7 @@ template <int D> Scene<D> build(const Parameters& p) {
   Vec<D> water_lo = Vec<D>::Constant(dx), water_hi = Vec<D>::Constant(W - dx);
   water_hi[0] = a;
   water_hi[up] = H;
-  const Real surface = std::floor(H / dx + 1e-6) * dx + 0.5 * dx;
-  const Real m = s.fluid.rest_density * std::pow(dx, D);
-  s.n_moving = add_block<D>(s.particles, water_lo, water_hi, dx, m,
-                            [&](const Vec<D>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
-  s.solid_begin = s.clamp_begin = s.n_moving;  // no solid
-  add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(p), m, s.fluid.rest_density, 1);
-  const Real margin = (wall_layers(p) + 1) * dx;
-  s.domain_min = lo - Vec<D>::Constant(margin);
-  s.domain_max = hi + Vec<D>::Constant(margin);
-  s.domain_max[up] = 2.0 * wall;  // room for the splash up the far wall
+  add_water_in_tank<D>(s, p, water_lo, water_hi, lo, hi, 2.0 * wall);  // room for the splash up the far wall
   // Surge front: the leading fluid particle, measured from the back wall (x = 0). Fluid starts
   // one spacing from the wall line and the wall layer's own half spacing stands in front of it,
   // so x_front = a at t = 0.

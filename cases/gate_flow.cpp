@@ -64,21 +64,13 @@ Scene<2> build(const Parameters& p) {
   if (gap >= depth) throw InputError("gate_gap must be below water_depth");
   if (x_gate + thickness >= floor_length) throw InputError("the floor must continue past the gate");
   setup_fluid(s, p, depth);
-  const Real m = s.fluid.rest_density * dx * dx;
-  const Real surface = std::floor(depth / dx + 1e-6) * dx + 0.5 * dx;
-  s.n_moving = add_block<2>(s.particles, {dx, dx}, {x_gate - dx, depth}, dx, m,
-                            [&](const Vec<2>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
-  s.solid_begin = s.clamp_begin = s.n_moving;  // no solid
-  add_box_walls<2>(s.particles, {0.0, 0.0}, {floor_length, std::max(wall, top)}, dx, wall_layers(p), m,
-                   s.fluid.rest_density, 1);
+  const Real m = add_water_in_tank<2>(s, p, {dx, dx}, {x_gate - dx, depth}, {0.0, 0.0}, {floor_length, std::max(wall, top)},
+                                     std::max(wall, top) + 2.0 * depth);
   // The rigid gate: dummy particles, each evolving its own density (it is thin, every particle
   // is near water on one side or the other).
   const Index gate = add_block<2>(s.particles, {x_gate, gap}, {x_gate + thickness, top}, dx, m,
                                   [&](const Vec<2>&) { return s.fluid.rest_density; }, Kind::wall, 2);
   if (gate == 0) throw InputError("the gate is thinner than one particle spacing");
-  const Real margin = (wall_layers(p) + 1) * dx;
-  s.domain_min = Vec<2>(-margin, -margin);
-  s.domain_max = Vec<2>(floor_length + margin, std::max(wall, top) + 2.0 * depth);
 
   const Real x_level = p.get_real("level_probe_x"), x_gap = x_gate + 0.5 * thickness;
   s.probes.push_back({"water_level_m", water_level_probe<2>(x_level, dx)});

@@ -24,22 +24,12 @@ template <int D> Scene<D> build(const Parameters& p) {
   setup_fluid(s, p, depth);
   Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Constant(width);
   hi[up_axis<D>] = depth + 3.0 * dx;  // walls reach just above the water: no cost where no water is
-  const Real m = s.fluid.rest_density * std::pow(dx, D);
   Vec<D> water_lo = Vec<D>::Constant(dx), water_hi = Vec<D>::Constant(width - dx);
   water_hi[up_axis<D>] = depth;
-  // The top particle row stands for water up to half a spacing above it.
-  const Real surface = std::floor(depth / dx + 1e-6) * dx + 0.5 * dx;
   // The water's depth H: its volume over the floor area, which reaches half a spacing in from
   // each wall line (the wall layer stands for the half spacing in front of it).
   const Real floor_area = std::pow(width - dx, D - 1);
-  s.n_moving = add_block<D>(s.particles, water_lo, water_hi, dx, m,
-                            [&](const Vec<D>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
-  s.solid_begin = s.clamp_begin = s.n_moving;  // no solid
-  add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(p), m, s.fluid.rest_density, 1);
-  const Real margin = (wall_layers(p) + 1) * dx;
-  s.domain_min = lo - Vec<D>::Constant(margin);
-  s.domain_max = hi + Vec<D>::Constant(margin);
-  s.domain_max[up_axis<D>] = 3.0 * depth;
+  add_water_in_tank<D>(s, p, water_lo, water_hi, lo, hi, 3.0 * depth);
 
   // Bottom pressure, measured two ways over the middle half of the tank (each horizontal axis):
   // - bottom_pressure_Pa: a least-squares line p(height) through the fluid particles there,
