@@ -129,7 +129,7 @@ def plot_gate_flow(run_dir, run, probes):
         line, = ax.plot(probes["t"], probes[column] + offset, label=f"sphfsi, {label}")
         ax.plot(series[:, 0], series[:, 1 + k], "--", color=line.get_color(), label=f"VOF, {label}")
     save_plot(fig, ax, os.path.join(run_dir, "gate_flow_vof.png"), "t [s]", "[m]",
-              f"Gate flow against the VOF reference (dx = {dx} m; front: foremost particle + dx/2)")
+              f"Gate flow against VOF, dx = {dx} m (front: foremost particle + dx/2)")
 
 
 def plot_hydrostatic(run_dir, run, probes):

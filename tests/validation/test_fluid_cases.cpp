@@ -1,6 +1,9 @@
 // Physics at CI-sized resolution against reference values, each with its metric and tolerance.
 #include <catch2/catch.hpp>
 
+#include <map>
+#include <string>
+
 #include "tests/run_case.hpp"
 
 using namespace sphfsi;
@@ -85,6 +88,33 @@ TEST_CASE("gate flow conserves water and discharges like a sluice gate", "[valid
   CHECK(res["discharge_coefficient"].get<double>() < 0.7);
   CHECK(res["discharged_volume_m2"].get<double>() ==
         Approx(res["reservoir_volume_loss_m2"].get<double>()).epsilon(0.05));
+}
+
+TEST_CASE("gate flow converges towards the VOF reference", "[validation][gate-flow]") {
+  // Against an interFoam VOF solution of the same set-up (reference/gate_flow_vof, 0.625 mm
+  // cells, within 0.5 mm of the 1.25 mm mesh), every 5 ms from 0.05 to 0.2 s: RMS differences of
+  // the surge front (foremost particle plus half a spacing) and of the gauges' depths at
+  // x = 0.05 and 0.09 m. The paper's method lags the VOF front by an error that falls with dx
+  // (its artificial viscosity, docs/validation.md, gate-flow). At the same CFL number dx = 2 mm
+  // must be within 0.75 of each dx = 4 mm difference (measured: front 35.8 / 63.2 mm, gauges
+  // 1.00 / 2.71 and 5.82 / 9.79 mm), and within a quarter above today's 2 mm values. Caught:
+  // alpha doubled (front 56.2 mm, gauge x = 0.09 9.3 mm), the gap narrowed by one spacing
+  // (gauge x = 0.05 2.4 mm), a method that no longer converges.
+  std::map<std::string, nlohmann::json> r;
+  for (const auto& [dx, dt] : {std::pair{"0.004", "4e-5"}, {"0.002", "2e-5"}}) {
+    r[dx] = run_case("gate-flow", {{"dx", dx}, {"dt", dt}, {"t_end", "0.2"}, {"frame_interval", "0.1"}},
+                     std::string("gate-flow-vof-") + dx)["results"];
+    INFO(r[dx].dump());
+    REQUIRE(r[dx]["vof_reference"] == "gate_flow_vof/vof_cell0.625mm_series.csv");
+  }
+  for (const char* key : {"vof_surge_front_rmse_m", "vof_gauge_x0.05_rmse_m", "vof_gauge_x0.09_rmse_m"}) {
+    INFO(key);
+    CHECK(r["0.002"][key].get<double>() < 0.75 * r["0.004"][key].get<double>());
+  }
+  CHECK(r["0.002"]["vof_surge_front_rmse_m"].get<double>() < 0.045);  // 35.8 mm
+  CHECK(r["0.002"]["vof_surge_front_difference_end_m"].get<double>() < 0.0);  // behind, as measured
+  CHECK(r["0.002"]["vof_gauge_x0.05_rmse_m"].get<double>() < 0.00125);  // 1.00 mm
+  CHECK(r["0.002"]["vof_gauge_x0.09_rmse_m"].get<double>() < 0.0073);  // 5.82 mm
 }
 
 TEST_CASE("1 and 2 threads give identical output", "[regression]") {
