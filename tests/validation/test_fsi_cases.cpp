@@ -3,12 +3,15 @@
 // from a stored state.
 #include <catch2/catch.hpp>
 
+#include <map>
+
 #include "cases/common.hpp"
 #include "integrators/integrator.hpp"
 #include "rhs/barrier_force.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/app/time_stepping.hpp"
 #include "src/io/checkpoint.hpp"
+#include "src/io/reference_data.hpp"
 #include "tests/run_case.hpp"
 
 using namespace sphfsi;
@@ -123,6 +126,36 @@ void check_ci_gate(std::vector<std::pair<std::string, std::string>> sets, const 
 // 0.9) 15 and 5 mm: this test catches the barrier's dt_b or its implicit update going wrong.
 TEST_CASE("elastic gate at CI size tracks the experiment past its peak with no penetration", "[validation][fsi]") {
   check_ci_gate({{"dx", "0.00125"}, {"t_end", "0.17"}, {"frame_interval", "0.085"}}, "elastic-gate-ci", 5);
+}
+
+// The paper's stiffness sweep (Table 2, reference/paper_tables) at its two ends, D-70 and H+70,
+// at the CI gate's set-up to 0.12 s: the softer gate opens wider (measured at 0.12 s: 52.4
+// against 38.9 mm, 1.35x; asked: 1.2x) and the two coincide early (0.03 s: 5.77 and 5.64 mm,
+// 2 % apart; asked: within 10 %), as at the paper's set-up (docs/validation.md, Sweeps; the
+// peaks come after 0.17 s at this resolution, so their order is not asked). Caught: the
+// member's moduli not reaching the solid, the stiffness inverted, a gate that moves with the
+// water alone.
+TEST_CASE("the stiffness sweep's ends at CI size: the softer gate opens wider, both alike early", "[validation][fsi]") {
+  std::map<std::string, std::pair<double, double>> tip;  // tip_ux at 0.03 and 0.12 s
+  for (const auto& row : sphfsi::read_reference_rows("paper_tables/table2_gate_stiffness.csv")) {
+    const std::string member = row.at("member");
+    if (member != "D-70" && member != "H+70") continue;
+    const std::string tag = "elastic-gate-sweep-" + member;
+    const auto r = run_case("elastic-gate",
+                            {{"dx", "0.00125"}, {"dx_solid", "0.00125"}, {"dx_fluid_far", "0.0025"}, {"t_end", "0.12"},
+                             {"frame_interval", "0.12"}, {"shear_modulus", row.at("shear_modulus_Pa")},
+                             {"bulk_modulus", row.at("bulk_modulus_Pa")}},
+                            tag, 1);
+    REQUIRE(r["status"] == "completed");
+    CHECK(r["results"]["penetrations_max"].get<double>() == 0.0);
+    const auto t = sphfsi::testing::probe_column(tag, "t"), ux = sphfsi::testing::probe_column(tag, "tip_ux");
+    tip[member] = {sphfsi::interpolate(t, ux, 0.03), sphfsi::interpolate(t, ux, 0.12)};
+  }
+  REQUIRE(tip.size() == 2);
+  const auto [soft_early, soft] = tip["D-70"];
+  const auto [stiff_early, stiff] = tip["H+70"];
+  CHECK(soft > 1.2 * stiff);
+  CHECK(std::abs(soft_early / stiff_early - 1.0) < 0.1);
 }
 
 // ARKode's MRIStep: the fluid 2.5 mm, at dt = 1.5e-5 s (the default's 5e-6 s times 3), the gate's
