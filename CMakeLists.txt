@@ -91,10 +91,10 @@ add_library(sphfsi_lib STATIC
   cases/oscillating_plate.cpp
   cases/plate_under_load.cpp
   cases/elastic_gate.cpp
-  src/app/runner.cpp
-  src/app/sweep.cpp
-  src/app/runner_2d.cpp
-  src/app/runner_3d.cpp
+  app/runner.cpp
+  app/sweep.cpp
+  app/runner_2d.cpp
+  app/runner_3d.cpp
 )
 target_include_directories(sphfsi_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sphfsi_lib PUBLIC
@@ -108,7 +108,7 @@ target_link_libraries(sphfsi_lib
   PRIVATE ${HDF5_C_LIBRARIES})
 target_include_directories(sphfsi_lib PRIVATE ${HDF5_C_INCLUDE_DIRS})
 
-add_executable(sphfsi src/app/main.cpp)
+add_executable(sphfsi app/main.cpp)
 target_link_libraries(sphfsi PRIVATE sphfsi_lib CLI11::CLI11)
 
 # The pair loop's cost in ordered and disordered states (docs/performance.md); built with the rest

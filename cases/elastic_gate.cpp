@@ -156,7 +156,7 @@ Scene<2> build(const Parameters& p) {
     const auto dt_b = p.get_real_or_auto("barrier_dt");
     // At the paper's dt_b an explicit step of the paper's size reverses approaching pairs
     // several-fold and diverges (docs/validation.md): the pc takes the barrier implicitly
-    // (src/app/time_stepping.hpp), and `stable` keeps the explicit schemes' rule.
+    // (app/time_stepping.hpp), and `stable` keeps the explicit schemes' rule.
     s.solid_options.barrier_step_from_run = p.get_word("barrier_dt") == "stable";
     s.solid_options.barrier_step = dt_b ? *dt_b : paper_barrier_step(h_factor * dx_s, s.solid.wave_speed());
   }

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
-#include "src/app/runner.hpp"
+#include "app/runner.hpp"
 
 namespace sphfsi::testing {
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "cases/registry.hpp"
-#include "src/app/runner.hpp"
+#include "app/runner.hpp"
 #include "src/io/case_file.hpp"
 #include "src/scene/geometry.hpp"
 

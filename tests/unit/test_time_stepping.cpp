@@ -1,10 +1,10 @@
-// The run's step policy (src/app/time_stepping.hpp): one f whatever the integrator, the barrier's
+// The run's step policy (app/time_stepping.hpp): one f whatever the integrator, the barrier's
 // dt_b a constant of the scene, and the combinations it refuses.
 #include <catch2/catch.hpp>
 
 #include "cases/registry.hpp"
 #include "rhs/sph_rhs.hpp"
-#include "src/app/time_stepping.hpp"
+#include "app/time_stepping.hpp"
 
 using namespace sphfsi;
 

@@ -9,7 +9,7 @@
 #include "integrators/integrator.hpp"
 #include "rhs/barrier_force.hpp"
 #include "rhs/sph_rhs.hpp"
-#include "src/app/time_stepping.hpp"
+#include "app/time_stepping.hpp"
 #include "src/io/checkpoint.hpp"
 #include "src/io/reference_data.hpp"
 #include "tests/run_case.hpp"

@@ -1,4 +1,4 @@
-#include "src/app/runner.hpp"
+#include "app/runner.hpp"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "src/app/run_scene.hpp"
+#include "app/run_scene.hpp"
 #include "src/io/case_file.hpp"
 
 namespace sphfsi {

@@ -1,6 +1,6 @@
 // The 2D and 3D drivers compile in separate units so the build runs them in parallel.
-#include "src/app/run_scene.hpp"
+#include "app/run_scene.hpp"
 
 namespace sphfsi {
-template int run_scene<3>(const RunSetup&);
+template int run_scene<2>(const RunSetup&);
 }

@@ -1,4 +1,4 @@
-#include "src/app/sweep.hpp"
+#include "app/sweep.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "cases/registry.hpp"
-#include "src/app/runner.hpp"
+#include "app/runner.hpp"
 #include "src/io/case_file.hpp"
 #include "src/io/checkpoint.hpp"
 #include "src/io/reference_data.hpp"

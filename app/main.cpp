@@ -13,8 +13,8 @@
 #include <iostream>
 
 #include "cases/registry.hpp"
-#include "src/app/runner.hpp"
-#include "src/app/sweep.hpp"
+#include "app/runner.hpp"
+#include "app/sweep.hpp"
 #include "src/io/case_file.hpp"
 
 using namespace sphfsi;
