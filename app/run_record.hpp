@@ -43,7 +43,10 @@ nlohmann::json start_record(const Scene<D>& scene, const Parameters& p, const In
   record["sound_speed_mps"] = scene.fluid.sound_speed;
   if (scene.has_solid()) record["solid_wave_speed_mps"] = scene.solid.wave_speed();
   record["unit_cfl_step_s"] = rhs.unit_cfl_step();
-  if (scene.has(Term::barrier_force)) record["barrier_step_s"] = scene.solid_options.barrier_step;
+  if (scene.has(Term::barrier_force)) {
+    record["barrier_dt_s"] = scene.solid_options.barrier_dt;
+    record["barrier_step_s"] = scene.solid_options.barrier_dt;  // its name before barrier_dt_s, kept for scripts
+  }
   if (!earlier["resumed_at_s"].empty()) record["resumed_at_s"] = earlier["resumed_at_s"];
   record["status"] = "running";
   return record;

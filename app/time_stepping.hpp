@@ -66,19 +66,19 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
     const Real step = settings.fixed_step > 0.0 ? settings.fixed_step
                                                 : p.get_real("cfl") * p.get_real("h_factor") * scene.spacing / c;
     const Real gain = std::max(1.0, barrier_gain(scene));
-    if (o.barrier_step_from_run) o.barrier_step = step * gain;
+    if (o.barrier_dt_from_run) o.barrier_dt = step * gain;
     // The pc takes the barrier implicitly at the scene's dt_b; at the stable rule's dt_b the
     // explicit form is stable and is kept, so earlier runs reproduce.
-    settings.implicit = (pc || sph_scheme) && !o.barrier_step_from_run;
+    settings.implicit = (pc || sph_scheme) && !o.barrier_dt_from_run;
     // The explicit barrier acts on the pairs' distances, which dual holds over an advection step.
     if (settings.spec == "dual" && !settings.implicit)
       throw InputError("integrator dual takes the barrier force implicitly: barrier_dt = stable (the explicit barrier) is refused");
     // An explicit step above dt_b / gain reverses approaching pairs and grows (docs/validation.md).
     const bool fixed_explicit = !settings.implicit && !imex && (settings.fixed_step > 0.0 || mri);
-    if (fixed_explicit && step * gain > o.barrier_step * (1.0 + 1e-9))
+    if (fixed_explicit && step * gain > o.barrier_dt * (1.0 + 1e-9))
       throw InputError("integrator " + settings.spec + " takes the barrier force explicitly, and its step " +
                        detail::seconds(step) + " is above the barrier's limit dt_b / gain = " +
-                       detail::seconds(o.barrier_step / gain) + " (barrier_dt = " + detail::seconds(o.barrier_step) +
+                       detail::seconds(o.barrier_dt / gain) + " (barrier_dt = " + detail::seconds(o.barrier_dt) +
                        "): use integrator=pc, ark:ark324 or mri:ARKODE_IMEX_MRI_GARK3b (the barrier implicit), a smaller dt, or barrier_dt=stable");
   }
   return settings;

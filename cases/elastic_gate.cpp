@@ -51,7 +51,7 @@ void declare(Parameters& p) {
 /// 3e-6 s at its set-up (gate particles 1 mm apart, h = 1.3 dx, the rubber of §6.3), elsewhere
 /// the same CFL number of the solid's P wave over its smoothing length. A property of the scene
 /// alone: the integrator and its step do not enter it.
-Real paper_barrier_step(Real solid_smoothing_length, Real solid_wave_speed) {
+Real paper_barrier_dt(Real solid_smoothing_length, Real solid_wave_speed) {
   const Real paper_h = 1.3 * 0.001;
   const Real paper_c = SolidMaterial{1100.0, 2e7, 4.27e6}.wave_speed();
   return 3e-6 * (solid_smoothing_length / paper_h) * (paper_c / solid_wave_speed);
@@ -157,8 +157,8 @@ Scene<2> build(const Parameters& p) {
     // At the paper's dt_b an explicit step of the paper's size reverses approaching pairs
     // several-fold and diverges (docs/validation.md): the pc takes the barrier implicitly
     // (app/time_stepping.hpp), and `stable` keeps the explicit schemes' rule.
-    s.solid_options.barrier_step_from_run = p.get_word("barrier_dt") == "stable";
-    s.solid_options.barrier_step = dt_b ? *dt_b : paper_barrier_step(h_factor * dx_s, s.solid.wave_speed());
+    s.solid_options.barrier_dt_from_run = p.get_word("barrier_dt") == "stable";
+    s.solid_options.barrier_dt = dt_b ? *dt_b : paper_barrier_dt(h_factor * dx_s, s.solid.wave_speed());
   }
   s.solid_options.normals = p.get_text("interface_normals") == "colour" ? InterfaceNormals::colour : InterfaceNormals::ordered;
 

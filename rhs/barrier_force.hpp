@@ -17,11 +17,11 @@ namespace sphfsi {
 
 /// Eq. 37-38: the acceleration of fluid particle a; zero when separating or outside 0 < R < 2.
 template <int D>
-Vec<D> barrier_acceleration(const Vec<D>& v_ab, const Vec<D>& n_b, Real distance, Real h, Real inv_dt) {
+Vec<D> barrier_acceleration(const Vec<D>& v_ab, const Vec<D>& n_b, Real distance, Real h, Real inv_barrier_dt) {
   const Real approach = v_ab.dot(n_b);
   const Real R = distance / h;
   if (!(approach < 0.0) || !(R > 0.0 && R < 2.0)) return Vec<D>::Zero();
-  return (-approach * inv_dt / 3.0) * ((1.0 - 0.25 * R) / (0.25 * R)) * n_b;
+  return (-approach * inv_barrier_dt / 3.0) * ((1.0 - 0.25 * R) / (0.25 * R)) * n_b;
 }
 
 /// One pair's weight in Eq. 37, (1/3)(1 - R/4)/(R/4): the approach it removes per dt_b.
@@ -74,21 +74,21 @@ template <int D> Real barrier_gain(const Scene<D>& s) {
 
 /// On fluid particle i from each interface solid neighbour j (normal non-zero).
 template <int D> struct BarrierOnFluid {
-  const Real* inv_dt;  // 1 / dt_b [1/s]; the system sets it to 0 for its explicit part alone (f_E)
+  const Real* inv_barrier_dt;  // 1 / dt_b [1/s]; the system sets it to 0 for its explicit part alone (f_E)
   static constexpr bool acts_between_one_kind = false;  // fluid-solid pairs only: a symmetric sweep of the fluid skips it
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     if (f.kind[j] != Kind::solid || f.normal[j].isZero()) return;
-    acc.dvdt += barrier_acceleration<D>(f.v[i] - f.v[j], f.normal[j], g.d_ij, g.h_ij, *inv_dt);
+    acc.dvdt += barrier_acceleration<D>(f.v[i] - f.v[j], f.normal[j], g.d_ij, g.h_ij, *inv_barrier_dt);
   }
 };
 
 /// The reaction on interface solid particle i from each fluid neighbour j: the same pair force
 /// with the opposite sign, per unit mass of i.
 template <int D> struct BarrierReaction {
-  const Real* inv_dt;
+  const Real* inv_barrier_dt;
   void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     if (f.kind[j] != Kind::fluid || f.normal[i].isZero()) return;
-    acc.dvdt -= (f.m[j] / f.m[i]) * barrier_acceleration<D>(f.v[j] - f.v[i], f.normal[i], g.d_ij, g.h_ij, *inv_dt);
+    acc.dvdt -= (f.m[j] / f.m[i]) * barrier_acceleration<D>(f.v[j] - f.v[i], f.normal[i], g.d_ij, g.h_ij, *inv_barrier_dt);
   }
 };
 

@@ -39,7 +39,7 @@ template <int D> class ImplicitBarrier {
   /// The pairs of fluid particles [0, fluid_end) with the interface particles (sorted) at
   /// positions r, by interface particle and then by fluid index.
   void collect(const NeighborList<D>& neighbors, const std::vector<Index>& interface, const Vec<D>* r,
-               const Vec<D>* normal, const Real* h, const Real* m, Index fluid_end, Index clamp_begin, Real inv_dt) {
+               const Vec<D>* normal, const Real* h, const Real* m, Index fluid_end, Index clamp_begin, Real inv_barrier_dt) {
     pairs_.clear();
     mass_ = m;
     for (Index b : interface) {
@@ -48,7 +48,7 @@ template <int D> class ImplicitBarrier {
         const Index a = *it;
         const Real R = (r[a] - r[b]).norm() / (0.5 * (h[a] + h[b]));
         if (!(R > 0.0 && R < 2.0)) continue;
-        pairs_.push_back({a, b, barrier_weight(R) * inv_dt, b < clamp_begin ? m[a] / m[b] : 0.0, normal[b], -1, -1});
+        pairs_.push_back({a, b, barrier_weight(R) * inv_barrier_dt, b < clamp_begin ? m[a] / m[b] : 0.0, normal[b], -1, -1});
       }
     }
   }

@@ -196,11 +196,11 @@ template <int D> class SphRhs final : public OdeSystem {
   /// the same passes with the barrier's 1/dt_b set to zero.
   bool has_implicit_part() const override { return scene_.has(Term::barrier_force); }
   void rhs_explicit(Real t, const Real* y, Real* ydot) override {
-    BarrierOff off(barrier_inv_step_);
+    BarrierOff off(inv_barrier_dt_);
     rhs(t, y, ydot);
   }
   void rhs_slow_explicit(Real t, const Real* y, Real* ydot) override {
-    BarrierOff off(barrier_inv_step_);
+    BarrierOff off(inv_barrier_dt_);
     rhs_slow(t, y, ydot);
   }
   void rhs_implicit(Real, const Real* y, Real* ydot) override {
@@ -373,7 +373,7 @@ template <int D> class SphRhs final : public OdeSystem {
     if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
     update_normals();
     barrier_.collect(neighbors_, interface_, position_.data(), normal_.data(), smoothing_length_.data(),
-                     scene_.particles.mass.data(), layout_.solid_begin, scene_.clamp_begin, barrier_inv_step_);
+                     scene_.particles.mass.data(), layout_.solid_begin, scene_.clamp_begin, inv_barrier_dt_);
   }
 
   Real counted(Real step) {
@@ -413,10 +413,10 @@ template <int D> class SphRhs final : public OdeSystem {
     const auto& s = scene_;
     const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
     auto when = [&](Term t, auto term) { return s.has(t) ? std::optional(term) : std::nullopt; };
-    barrier_inv_step_ = s.has(Term::barrier_force) ? 1.0 / s.solid_options.barrier_step : 0.0;
-    if (s.has(Term::barrier_force) && !(s.solid_options.barrier_step > 0.0))
+    inv_barrier_dt_ = s.has(Term::barrier_force) ? 1.0 / s.solid_options.barrier_dt : 0.0;
+    if (s.has(Term::barrier_force) && !(s.solid_options.barrier_dt > 0.0))
       throw std::logic_error("the barrier force needs a characteristic step");
-    const Real* inv_barrier_step = &barrier_inv_step_;
+    const Real* inv_barrier_dt = &inv_barrier_dt_;
     const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
     // The fluid's pairs with each other evaluated once for both particles (half the work;
     // docs/performance.md, "Symmetric sweeps"), those with walls and solid from the fluid's side.
@@ -426,7 +426,7 @@ template <int D> class SphRhs final : public OdeSystem {
         when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
         when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c, s.options.wall_alpha}),
         when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
-        when(Term::barrier_force, BarrierOnFluid<D>{inv_barrier_step}),
+        when(Term::barrier_force, BarrierOnFluid<D>{inv_barrier_dt}),
         when(Term::gravity, Gravity<D>{s.gravity})));
     if (M > F) {
       // The solid in two sweeps: its own stress waves from its solid neighbours (the fast part
@@ -474,7 +474,7 @@ template <int D> class SphRhs final : public OdeSystem {
             F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
             when(Term::continuity, Continuity<D>{}), when(Term::artificial_viscosity, viscosity),
             when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),  // the reaction to the fluid's drag
-            when(Term::barrier_force, BarrierReaction<D>{inv_barrier_step}), when(Term::gravity, Gravity<D>{s.gravity}));
+            when(Term::barrier_force, BarrierReaction<D>{inv_barrier_dt}), when(Term::gravity, Gravity<D>{s.gravity}));
         solid_coupling_pass_->neighbors = {0, F};
       }
       if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)
@@ -635,7 +635,7 @@ template <int D> class SphRhs final : public OdeSystem {
   StepLimits::Bound bound_ = StepLimits::Bound::sound_speed;  // of the last step asked for
   std::array<long, 3> step_bounds_{};
   bool configuration_held_ = false;  // hold_configuration()
-  Real barrier_inv_step_ = 0.0;  // 1 / dt_b, read by the barrier's terms; 0 while f_E is evaluated
+  Real inv_barrier_dt_ = 0.0;  // 1 / dt_b, read by the barrier's terms; 0 while f_E is evaluated
   std::vector<Index> interface_;  // the interface particles, sorted
   ImplicitBarrier<D> barrier_;
   long implicit_solves_ = 0, implicit_iterations_ = 0;

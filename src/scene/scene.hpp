@@ -80,8 +80,8 @@ struct SolidOptions {
   Real particle_spacing = 0.0;      // l0 of f_ab; 0: the scene's spacing
   bool semi_implicit_stress = true; // Eq. 28 in the predictor-corrector
   // Fluid-solid coupling (METHOD §4):
-  Real barrier_step = 0.0;          // dt_b of the barrier force (Eq. 37) [s]
-  bool barrier_step_from_run = false;  // barrier_dt = stable: dt_b from the run's first step (app/time_stepping.hpp)
+  Real barrier_dt = 0.0;          // dt_b of the barrier force (Eq. 37) [s]
+  bool barrier_dt_from_run = false;  // barrier_dt = stable: dt_b from the run's first step (app/time_stepping.hpp)
   InterfaceNormals normals = InterfaceNormals::ordered;  // Eq. 39-40, or the colour gradient
   // A free solid particle with none of its body within separation_distance spacings has broken
   // away (reported; with stop_on_separation the run ends there, exit 3).

@@ -31,7 +31,7 @@ Scene<2> fluid_beside_solid(unsigned seed, bool with_barrier, bool variable_h) {
   s.terms = {Term::continuity, Term::pressure_force, Term::laminar_viscosity, Term::artificial_viscosity, Term::xsph,
              Term::velocity_gradient, Term::jaumann_stress_rate, Term::solid_stress_force, Term::artificial_stress};
   if (with_barrier) s.terms.insert(Term::barrier_force);
-  s.solid_options.barrier_step = 1e-5;
+  s.solid_options.barrier_dt = 1e-5;
   const Vec<2> origin(0.5 * DX, 0.5 * DX);
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
@@ -58,19 +58,19 @@ Scene<2> fluid_beside_solid(unsigned seed, bool with_barrier, bool variable_h) {
 
 TEST_CASE("barrier force: zero when separating or beyond 2h, grows as R -> 0 (Eq. 37-38)", "[fsi]") {
   const Vec<2> n(-1.0, 0.0);  // the interface faces -x
-  const double inv_dt = 1.0 / 3e-6;
+  const double inv_barrier_dt = 1.0 / 3e-6;
   const Vec<2> approaching(0.1, 0.0), separating(-0.1, 0.0), sliding(0.0, 0.3);
-  CHECK(barrier_acceleration<2>(separating, n, 0.5 * H, H, inv_dt).isZero());
-  CHECK(barrier_acceleration<2>(sliding, n, 0.5 * H, H, inv_dt).isZero());
-  CHECK(barrier_acceleration<2>(approaching, n, 2.0 * H, H, inv_dt).isZero());
-  CHECK(barrier_acceleration<2>(approaching, n, 2.5 * H, H, inv_dt).isZero());
+  CHECK(barrier_acceleration<2>(separating, n, 0.5 * H, H, inv_barrier_dt).isZero());
+  CHECK(barrier_acceleration<2>(sliding, n, 0.5 * H, H, inv_barrier_dt).isZero());
+  CHECK(barrier_acceleration<2>(approaching, n, 2.0 * H, H, inv_barrier_dt).isZero());
+  CHECK(barrier_acceleration<2>(approaching, n, 2.5 * H, H, inv_barrier_dt).isZero());
   // Pushes the fluid back along n, by (1/3)(v.n/dt)(1 - R/4)/(R/4).
-  const Vec<2> a = barrier_acceleration<2>(approaching, n, H, H, inv_dt);
-  CHECK(a[0] == Approx(-(0.1 * inv_dt / 3.0) * 3.0));
+  const Vec<2> a = barrier_acceleration<2>(approaching, n, H, H, inv_barrier_dt);
+  CHECK(a[0] == Approx(-(0.1 * inv_barrier_dt / 3.0) * 3.0));
   CHECK(a[1] == 0.0);
   double previous = 0.0;
   for (double R : {1.9, 1.5, 1.0, 0.5, 0.2, 0.05}) {
-    const double magnitude = barrier_acceleration<2>(approaching, n, R * H, H, inv_dt).norm();
+    const double magnitude = barrier_acceleration<2>(approaching, n, R * H, H, inv_barrier_dt).norm();
     CHECK(magnitude > previous);
     previous = magnitude;
   }
@@ -304,7 +304,7 @@ TEST_CASE("the implicit barrier solve is backward Euler: z = a + gamma f_I(z), m
     for (Index i = 0; i < s.n_moving; ++i) m += s.particles.mass[i] * L.velocity(y.data(), i);
     return m;
   };
-  const double dt_b = s.solid_options.barrier_step;
+  const double dt_b = s.solid_options.barrier_dt;
   for (double gamma : {1e-3 * dt_b, dt_b, 30.0 * dt_b, 1e4 * dt_b}) {
     INFO("gamma / dt_b = " << gamma / dt_b);
     z = a;
@@ -343,7 +343,7 @@ TEST_CASE("the implicit barrier holds clamped particles and leaves separating pa
     std::vector<Real> a(rhs.size());
     rhs.initial_state(a.data());
     std::vector<Real> z = a;
-    rhs.solve_implicit(0.0, 10.0 * s.solid_options.barrier_step, z.data());
+    rhs.solve_implicit(0.0, 10.0 * s.solid_options.barrier_dt, z.data());
     CHECK(z == a);  // no pair approaches: nothing changes
   }
   // Now the water approaches a solid that is held (clamped) whole: the fluid stops, the solid stays.
@@ -353,7 +353,7 @@ TEST_CASE("the implicit barrier holds clamped particles and leaves separating pa
   std::vector<Real> a(rhs.size());
   rhs.initial_state(a.data());
   std::vector<Real> z = a;
-  rhs.solve_implicit(0.0, 1e3 * s.solid_options.barrier_step, z.data());
+  rhs.solve_implicit(0.0, 1e3 * s.solid_options.barrier_dt, z.data());
   const auto& L = rhs.layout();
   for (Index i = s.solid_begin; i < s.n_moving; ++i) CHECK(L.velocity(z.data(), i).isZero());
   double slowed = 0.0;

@@ -65,17 +65,17 @@ TEST_CASE("barrier_dt: the paper's 3e-6 s at its set-up, the same CFL number els
           "[time_stepping]") {
   // Catches: a rule that misses the paper's value, scales the wrong way with h or c, or ignores
   // the stable rule's step.
-  CHECK(resolved_gate({}, false).first.solid_options.barrier_step == 3e-6);
-  const Real ci = resolved_gate({}).first.solid_options.barrier_step;
+  CHECK(resolved_gate({}, false).first.solid_options.barrier_dt == 3e-6);
+  const Real ci = resolved_gate({}).first.solid_options.barrier_dt;
   CHECK(ci == Approx(3e-6 * 1.25).epsilon(1e-12));  // gate particles 1.25 mm apart
-  const Real stiffer = resolved_gate({{"shear_modulus", "7.259e6"}, {"bulk_modulus", "33.875e6"}}).first.solid_options.barrier_step;
+  const Real stiffer = resolved_gate({{"shear_modulus", "7.259e6"}, {"bulk_modulus", "33.875e6"}}).first.solid_options.barrier_dt;
   CHECK(stiffer < ci);  // a faster wave, a smaller step at the same CFL number
-  CHECK(resolved_gate({{"barrier_dt", "4e-6"}}).first.solid_options.barrier_step == 4e-6);
+  CHECK(resolved_gate({{"barrier_dt", "4e-6"}}).first.solid_options.barrier_dt == 4e-6);
   // stable: the first step times the one-step gain, whatever that step is.
   auto [s5, pc5] = resolved_gate({{"barrier_dt", "stable"}, {"dt", "5e-6"}});
   auto [s10, pc10] = resolved_gate({{"barrier_dt", "stable"}, {"dt", "1e-5"}});
-  CHECK(s5.solid_options.barrier_step == Approx(5e-6 * std::max(1.0, barrier_gain(s5))).epsilon(1e-12));
-  CHECK(s10.solid_options.barrier_step == Approx(2.0 * s5.solid_options.barrier_step).epsilon(1e-12));
+  CHECK(s5.solid_options.barrier_dt == Approx(5e-6 * std::max(1.0, barrier_gain(s5))).epsilon(1e-12));
+  CHECK(s10.solid_options.barrier_dt == Approx(2.0 * s5.solid_options.barrier_dt).epsilon(1e-12));
   CHECK_FALSE(pc5.implicit);  // the stable rule's barrier runs explicitly, as before
 }
 

@@ -58,7 +58,7 @@ Scene<2> block_impact(bool barrier, double speed) {
   s.domain_max = Vec<2>(0.1, 0.16);
   if (barrier) {
     s.terms.insert(Term::barrier_force);
-    s.solid_options.barrier_step = 3e-6 * std::max(1.0, barrier_gain(s));
+    s.solid_options.barrier_dt = 3e-6 * std::max(1.0, barrier_gain(s));
   }
   return s;
 }
@@ -179,7 +179,8 @@ TEST_CASE("elastic gate with MRIStep's ImEx coupling takes the paper's barrier a
                            {"substep_cfl", "0.9"}},
                           "elastic-gate-mri-imex", 1);
   REQUIRE(r["status"] == "completed");
-  CHECK(r["barrier_step_s"].get<double>() == Approx(3.75e-6));
+  CHECK(r["barrier_dt_s"].get<double>() == Approx(3.75e-6));
+  CHECK(r["barrier_step_s"] == r["barrier_dt_s"]);  // the old name, kept
   CHECK_THAT(r["integrator"]["notes"].get<std::string>(), Catch::Contains("ImEx"));
   CHECK(r["results"]["penetrations_max"].get<double>() == 0.0);
   CHECK(r["results"]["tip_ux_max"].get<double>() > 0.0);
