@@ -32,7 +32,7 @@ Real gauge_depth(const ProbeContext<2>& c, Real x) {
 /// Whether the parameters are the set-up the VOF reference solved (METHOD 6.1 and the defaults).
 bool vof_setup(const Parameters& p) {
   for (const auto& [name, value] : {std::pair{"water_length", 0.1}, {"water_depth", 0.14}, {"gate_thickness", 0.005},
-                                    {"gate_gap", 0.03}, {"floor_length", 0.7}, {"gravity", 9.81}})
+                                    {"gate_gap", 0.03}, {"gate_top", 0.2}, {"floor_length", 0.7}, {"gravity", 9.81}})
     if (std::abs(p.get_real(name) - value) > 1e-12) return false;
   return true;
 }
