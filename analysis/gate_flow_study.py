@@ -22,9 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from sphfsi_data import PROFILE_X, REFERENCE, gauge_depth, read_frames, read_reference, read_run
+from sphfsi_data import GAUGE_X, PROFILE_X, REFERENCE, gauge_depth, read_frames, read_reference, read_run
 
-LEVEL_X = (0.05, 0.09)
 PROFILE_T = (0.05, 0.1, 0.2)
 TABLE_T = (0.05, 0.1, 0.15, 0.2)
 GATE_X = 0.1
@@ -42,14 +41,14 @@ def vof_meshes():
 
 
 def sph_series(run_dir):
-    """(dx, rows of t, level at 0.05, level at 0.09, front, upstream volume; profiles by t)."""
+    """(dx, rows of t, the gauges' depths, front, upstream volume; profiles by t)."""
     dx = read_run(run_dir)["parameters"]["dx"]
     rows, profiles = [], {}
     for t, f in read_frames(run_dir):
         fluid = f["kind"] == 0
-        x, y = f["position"][fluid, 0], f["position"][fluid, 1]
+        x = f["position"][fluid, 0]
         volume = f["mass"][fluid] / f["density"][fluid]
-        levels = list(gauge_depth(x, volume, LEVEL_X))
+        levels = list(gauge_depth(x, volume, GAUGE_X))
         rows.append([t, *levels, x.max() + 0.5 * dx, volume[x < GATE_X].sum()])
         for tp in PROFILE_T:
             if abs(t - tp) < 1e-9:
@@ -67,8 +66,8 @@ def main(prefix, runs):
              "| run | dx [mm] | " + " | ".join(f"{n} at {t:g} s" for n in names for t in TABLE_T) + " |",
              "|---|---|" + "---|" * (len(names) * len(TABLE_T))]
     curves = []
-    for label, run_dir, h, data, prof in [(f"VOF {h * 1e3:g} mm", None, h, s, p) for h, s, p in meshes[:-1]] + \
-            [(label, run_dir) + sph_series(run_dir) for label, run_dir in runs]:
+    for label, h, data, prof in [(f"VOF {h * 1e3:g} mm", h, s, p) for h, s, p in meshes[:-1]] + \
+            [(label,) + sph_series(run_dir) for label, run_dir in runs]:
         cells = []
         for col in (1, 2, 3):
             for t in TABLE_T:

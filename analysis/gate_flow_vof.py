@@ -29,7 +29,7 @@ import subprocess
 
 import numpy as np
 
-from sphfsi_data import PROFILE_X, gauge_depth
+from sphfsi_data import GAUGE_X, PROFILE_X, gauge_depth
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIXED = os.path.join(ROOT, "analysis", "gate_flow_vof")
@@ -38,7 +38,6 @@ FIXED = os.path.join(ROOT, "analysis", "gate_flow_vof")
 WATER_LENGTH, WATER_DEPTH = 0.1, 0.14
 GATE_X, GATE_THICKNESS, GATE_GAP, TOP = 0.1, 0.005, 0.03, 0.2
 FLOOR_LENGTH = 0.7
-LEVEL_X = (0.05, 0.09)
 PROFILE_T = (0.05, 0.1, 0.2)
 
 HEADER = "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object %s;\n}\n\n"
@@ -128,7 +127,7 @@ def extract(case, h):
     for t, name in [(0.0, "0")] + times:
         alpha = alpha0 if t == 0.0 else read_internal(os.path.join(case, name, "alpha.water"), 1)
         depth = np.bincount(col_of - columns[0], weights=alpha * h, minlength=len(columns))
-        levels = list(gauge_depth(col_x, depth * h, LEVEL_X))
+        levels = list(gauge_depth(col_x, depth * h, GAUGE_X))
         front = 0.0
         for r in np.unique(rows):
             sel = np.where(rows == r)[0]

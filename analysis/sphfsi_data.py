@@ -70,6 +70,7 @@ def table2():
 
 
 GAUGE_HALF_WIDTH = 0.008  # [m] the gate-flow gauges' hat window, as cases/gate_flow.cpp's
+GAUGE_X = (0.05, 0.09)  # [m] the gate-flow gauges, as cases/gate_flow.cpp's
 PROFILE_X = np.arange(0.0, 0.7005, 0.001)  # where depth profiles are read [m]
 
 

@@ -42,7 +42,7 @@ template <int D> class SeparationWatch {
   bool stop() const { return stop_; }
   bool seen() const { return !first_.is_null(); }
   Index now() const { return now_; }
-  const std::string message() const { return first_["message"].get<std::string>(); }
+  std::string message() const { return first_["message"].get<std::string>(); }
   /// run.json's `separation`: the first, the most at once, how many at the end.
   nlohmann::json record() const { return {{"first", first_}, {"count_max", max_}, {"count_at_end", now_}}; }
 
