@@ -7,8 +7,12 @@
 // and optionally
 //   void finish(Index i, const ParticleFields<D>&, RateAccumulator<D>&) const
 // Rates are gathered onto i only (no writes to j, no atomics), so results do not depend on the
-// thread count. The terms of a pass are fixed at compile time: no branching on options inside.
+// thread count. A pass's required terms are fixed at compile time; its optional ones
+// (OptionalTerm) are switched on or off once, when the pass is built.
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -267,7 +271,7 @@ const NeighborGeom<D>* pairs_of(HeldPairs<D>* held, Index i, Listed listed, cons
 template <int D, class Smoothing, class Store, class... Terms>
 [[gnu::flatten]] void gather_pairs_from(HeldPairs<D>* held, Index begin, Index end, NeighborRange from,
                                         const NeighborList<D>& neighbors, const Smoothing& kernel_in,
-                                        const ParticleFields<D>& f_in, const Store& store, const Terms&... terms) {
+                                        const ParticleFields<D>& f_in, const Store& store, const Terms... terms) {
   // Local copies: the compiler then knows nothing in the loop writes to them.
   const Smoothing kernel = kernel_in;
   const ParticleFields<D> f = f_in;
@@ -320,6 +324,8 @@ template <int D> struct PairPass {
   /// the pairs of two of them where its terms add nothing to them that is kept (the symmetric
   /// pass does; SphRhs says where).
   Index held_from = std::numeric_limits<Index>::max();
+  /// Whether its optional terms are checked pair by pair (make_pass_of), not compiled in.
+  bool checks_options = false;
   virtual ~PairPass() = default;
   virtual void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const = 0;
   /// Holds the pass's pair geometry at f's positions for the runs after it, until release()
@@ -351,24 +357,98 @@ struct TermsPass final : PairPass<D> {
   void release() override { held.release(); }
 };
 
+/// A set of terms named by the values of an enum (the scene's Term), as bits.
+struct TermSet {
+  std::uint64_t bits = 0;
+  constexpr bool has(auto name) const { return (bits >> unsigned(name)) & 1u; }
+};
+template <class Name> constexpr TermSet term_set(std::initializer_list<Name> names) {
+  TermSet set;
+  for (Name n : names) set.bits |= std::uint64_t(1) << unsigned(n);
+  return set;
+}
+
+/// Whether a term says it acts between particles of two kinds only (acts_between_one_kind).
+template <class Term> struct KindsActedOn {};
+template <class Term>
+  requires requires { Term::acts_between_one_kind; }
+struct KindsActedOn<Term> {
+  static constexpr bool acts_between_one_kind = Term::acts_between_one_kind;
+};
+
+/// A term of a pass that a scene may leave out, the scene's term `name`: `term` holds it when
+/// the scene has it. As a term of a pass it adds the pair rates of the term it holds, and none
+/// when it holds none: the sums are those of a pass without it, bit for bit, at the cost of one
+/// branch per pair and term (docs/performance.md, "Optional terms").
+template <auto name, class Term> struct OptionalTerm : KindsActedOn<Term> {
+  std::optional<Term> term;
+
+  template <int D, class Flux>
+    requires requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, Flux& flux) {
+      t.pair_flux(0, 0, g, f, flux);
+    }
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, Flux& flux) const {
+    if (term) term->pair_flux(i, j, g, f, flux);
+  }
+  template <int D>
+    requires requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& a) {
+      t.interact(0, 0, g, f, a);
+    }
+  void interact(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    if (term) term->interact(i, j, g, f, acc);
+  }
+  template <int D>
+    requires requires(const Term& t, const ParticleFields<D>& f, RateAccumulator<D>& a) { t.finish(0, f, a); }
+  void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
+    if (term) term->finish(i, f, acc);
+  }
+};
+
+template <template <int, class, class, class...> class Pass, int D, class Smoothing, class Store, class... Terms>
+std::unique_ptr<PairPass<D>> make_pass_from(Index b, Index e, const Smoothing& k, const Store& s, std::tuple<Terms...> terms) {
+  return std::make_unique<Pass<D, Smoothing, Store, Terms...>>(b, e, k, s, std::move(terms));
+}
+
+/// `chosen` and the terms held by the optional ones that `set` names, unwrapped.
+template <TermSet set, class Chosen> Chosen only_in(Chosen chosen) { return chosen; }
+template <TermSet set, class Chosen, auto name, class Term, class... Rest>
+auto only_in(Chosen chosen, const OptionalTerm<name, Term>& optional, const Rest&... rest) {
+  if constexpr (set.has(name)) {
+    return only_in<set>(std::tuple_cat(std::move(chosen), std::tuple<Term>(*optional.term)), rest...);
+  } else {
+    return only_in<set>(std::move(chosen), rest...);
+  }
+}
+
 /// Builds a pass of type Pass (TermsPass, or SymmetricTermsPass of symmetric_pair_loop.hpp)
-/// from required terms plus optional ones: each std::optional that holds a value joins the pass
-/// at compile time (one instantiation per combination).
-template <template <int, class, class, class...> class Pass, int D, class Smoothing, class Store, class... Chosen>
+/// from required terms and optional ones, in that order. Where the optional terms a scene has
+/// are one of the sets `compiled` (std::array<TermSet, N>), the pass is compiled for exactly
+/// its terms; otherwise it takes them all as OptionalTerm and checks which it holds, pair by
+/// pair. Both give the same sums. One pass of each kind serves every combination of options,
+/// where a pass compiled for each would take one instantiation per combination (2^k, most of
+/// them never run, and minutes of compile time), and the sets the cases run take no checks.
+template <template <int, class, class, class...> class Pass, int D, auto compiled = std::array<TermSet, 0>{},
+          class Smoothing, class Store, class... Required, auto... names, class... Optional>
 std::unique_ptr<PairPass<D>> make_pass_of(Index b, Index e, const Smoothing& k, const Store& s,
-                                          std::tuple<Chosen...> chosen) {
-  return std::make_unique<Pass<D, Smoothing, Store, Chosen...>>(b, e, k, s, std::move(chosen));
+                                          std::tuple<Required...> required,
+                                          const OptionalTerm<names, Optional>&... optional) {
+  std::unique_ptr<PairPass<D>> pass;
+  auto compile_for = [&]<std::size_t c>() {
+    constexpr TermSet set = compiled[c];
+    if (!pass && ((bool(optional.term) == set.has(names)) && ...))
+      pass = make_pass_from<Pass, D>(b, e, k, s, only_in<set>(required, optional...));
+  };
+  [&]<std::size_t... c>(std::index_sequence<c...>) {
+    (compile_for.template operator()<c>(), ...);
+  }(std::make_index_sequence<compiled.size()>{});
+  if (pass) return pass;
+  pass = make_pass_from<Pass, D>(b, e, k, s, std::tuple_cat(std::move(required), std::tuple<OptionalTerm<names, Optional>...>(optional...)));
+  pass->checks_options = sizeof...(Optional) > 0;
+  return pass;
 }
-template <template <int, class, class, class...> class Pass, int D, class Smoothing, class Store, class... Chosen,
-          class Opt, class... Rest>
-std::unique_ptr<PairPass<D>> make_pass_of(Index b, Index e, const Smoothing& k, const Store& s,
-                                          std::tuple<Chosen...> chosen, const std::optional<Opt>& opt,
-                                          const Rest&... rest) {
-  if (opt) return make_pass_of<Pass, D>(b, e, k, s, std::tuple_cat(std::move(chosen), std::tuple<Opt>(*opt)), rest...);
-  return make_pass_of<Pass, D>(b, e, k, s, std::move(chosen), rest...);
-}
-template <int D, class... Args> std::unique_ptr<PairPass<D>> make_pass(const Args&... args) {
-  return make_pass_of<TermsPass, D>(args...);
+template <int D, auto compiled = std::array<TermSet, 0>{}, class... Args>
+std::unique_ptr<PairPass<D>> make_pass(const Args&... args) {
+  return make_pass_of<TermsPass, D, compiled>(args...);
 }
 
 }  // namespace sphfsi

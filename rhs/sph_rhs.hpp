@@ -42,6 +42,19 @@
 
 namespace sphfsi {
 
+/// The sets of terms the cases run with their defaults: the fluid's (hydrostatic tank, dam break,
+/// gate flow), the plate's without and with gravity, and the elastic gate's. A pass is compiled
+/// for each; a scene with another combination of options runs the same passes with their
+/// optional terms checked pair by pair (make_pass_of): the same sums, somewhat slower
+/// (docs/performance.md, "Optional terms"). A test checks that every case's default is here.
+inline constexpr std::array compiled_term_sets{
+    term_set({Term::continuity, Term::laminar_viscosity, Term::artificial_viscosity, Term::xsph, Term::gravity}),
+    term_set({Term::continuity, Term::artificial_viscosity, Term::xsph, Term::artificial_stress}),
+    term_set({Term::continuity, Term::artificial_viscosity, Term::xsph, Term::artificial_stress, Term::gravity}),
+    term_set({Term::continuity, Term::laminar_viscosity, Term::artificial_viscosity, Term::xsph, Term::gravity,
+              Term::artificial_stress, Term::barrier_force}),
+};
+
 /// Where a pass writes its rates in this evaluation (set before each sweep).
 template <int D> struct RateTarget {
   Real* drdt = nullptr;    // D * n_moving
@@ -91,13 +104,20 @@ template <int D> struct StoreDensityRate {
 
 template <int D> class SphRhs final : public OdeSystem {
  public:
-  // Defined after the class and compiled once per dimension (sph_rhs_2d.cpp, sph_rhs_3d.cpp):
-  // building the passes instantiates every combination of terms, minutes of compile time.
+  // Defined after the class and compiled once per dimension (sph_rhs_2d.cpp, sph_rhs_3d.cpp).
   explicit SphRhs(const Scene<D>& scene);
 
   std::size_t size() const override { return layout_.size(); }
   const StateLayout<D>& layout() const { return layout_; }
   const Scene<D>& scene() const { return scene_; }
+  /// Whether a pass checks its optional terms pair by pair: the scene's are not one of
+  /// compiled_term_sets.
+  bool checks_options() const {
+    bool any = solid_internal_pass_ && solid_internal_pass_->checks_options;
+    any = any || (solid_coupling_pass_ && solid_coupling_pass_->checks_options);
+    for (const auto& pass : passes_) any = any || pass->checks_options;
+    return any;
+  }
 
   void initial_state(Real* y) const {
     const auto& P = scene_.particles;
@@ -402,6 +422,11 @@ template <int D> class SphRhs final : public OdeSystem {
     if (solid_coupling_pass_) f(*solid_coupling_pass_);
   }
 
+  /// The scene's term `name` as an optional term of a pass: held when the scene has it.
+  template <Term name, class T> OptionalTerm<name, T> when(T term) const {
+    return {{}, scene_.has(name) ? std::optional(term) : std::nullopt};
+  }
+
   template <class Kernel> void choose_smoothing() {
     if (scene_.variable_spacing()) {
       build_passes<Kernel>(PairMeanSmoothing<D, Kernel>{smoothing_length_.data()});
@@ -412,7 +437,6 @@ template <int D> class SphRhs final : public OdeSystem {
   template <class Kernel, class Smoothing> void build_passes(const Smoothing& kernel) {
     const auto& s = scene_;
     const Index M = layout_.n_moving, N = layout_.n_total, F = layout_.solid_begin;
-    auto when = [&](Term t, auto term) { return s.has(t) ? std::optional(term) : std::nullopt; };
     inv_barrier_dt_ = s.has(Term::barrier_force) ? 1.0 / s.solid_options.barrier_dt : 0.0;
     if (s.has(Term::barrier_force) && !(s.solid_options.barrier_dt > 0.0))
       throw std::logic_error("the barrier force needs a characteristic step");
@@ -420,14 +444,14 @@ template <int D> class SphRhs final : public OdeSystem {
     const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
     // The fluid's pairs with each other evaluated once for both particles (half the work;
     // docs/performance.md, "Symmetric sweeps"), those with walls and solid from the fluid's side.
-    if (s.has_fluid()) passes_.push_back(make_pass_of<SymmetricTermsPass, D>(
+    if (s.has_fluid()) passes_.push_back(make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
-        when(Term::continuity, Continuity<D>{}),
-        when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
-        when(Term::artificial_viscosity, ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c, s.options.wall_alpha}),
-        when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
-        when(Term::barrier_force, BarrierOnFluid<D>{inv_barrier_dt}),
-        when(Term::gravity, Gravity<D>{s.gravity})));
+        when<Term::continuity>(Continuity<D>{}),
+        when<Term::laminar_viscosity>(LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
+        when<Term::artificial_viscosity>(ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c, s.options.wall_alpha}),
+        when<Term::xsph>(Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
+        when<Term::barrier_force>(BarrierOnFluid<D>{inv_barrier_dt}),
+        when<Term::gravity>(Gravity<D>{s.gravity})));
     if (M > F) {
       // The solid in two sweeps: its own stress waves from its solid neighbours (the fast part
       // of a multi-rate step), then the coupling to the fluid (slow). Fluid and solid see each
@@ -440,23 +464,23 @@ template <int D> class SphRhs final : public OdeSystem {
       const bool corrected = s.has(Term::kernel_correction);
       if (corrected && !s.has(Term::continuity))
         throw std::logic_error("the kernel correction corrects the continuity sum: it needs density by continuity");
-      const auto xsph = when(Term::xsph, Xsph<D>{s.options.xsph_epsilon, Kind::solid});
+      const auto xsph = when<Term::xsph>(Xsph<D>{s.options.xsph_epsilon, Kind::solid});
       if (s.has(Term::total_lagrangian)) {
         NeighborList<D> initial(s.domain_min, s.domain_max, 2.0 * s.options.smoothing_length, 0.0);
         if (s.variable_spacing()) initial.use_pair_cutoffs(smoothing_length_);
         solid_internal_pass_ = std::make_unique<TotalLagrangianSolid<D, Smoothing, StoreSolidRates<D>>>(
             F, M, kernel, StoreSolidRates<D>{&target_}, s.particles.position, s.particles.mass.data(),
             s.particles.density.data(), std::move(initial), JaumannStressRate<D>{s.solid.shear_modulus},
-            when(Term::artificial_viscosity, viscosity), xsph);
+            when<Term::artificial_viscosity>(viscosity).term, xsph.term);
       } else {
         // Each solid pair evaluated once, as the fluid's (the stress force, the artificial stress
         // and viscosity are equal and opposite, the velocity gradient's pair part is the same).
-        solid_internal_pass_ = make_pass_of<SymmetricTermsPass, D>(
+        solid_internal_pass_ = make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
             F, M, kernel, StoreSolidRates<D>{&target_},
             std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
-            when(Term::continuity, Continuity<D>{}),
-            when(Term::artificial_stress, ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
-            when(Term::artificial_viscosity, viscosity), xsph);
+            when<Term::continuity>(Continuity<D>{}),
+            when<Term::artificial_stress>(ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
+            when<Term::artificial_viscosity>(viscosity), xsph);
         solid_internal_pass_->neighbors = {F, M};
         // Two held particles (the clamp, which starts at rest and never moves) add only to their
         // accelerations and XSPH shifts, which hold_clamped() discards; their velocity gradient,
@@ -470,11 +494,11 @@ template <int D> class SphRhs final : public OdeSystem {
         correction_pass_->neighbors = {F, M};
       }
       if (s.has_fluid() || s.has(Term::gravity)) {
-        solid_coupling_pass_ = make_pass<D>(
+        solid_coupling_pass_ = make_pass<D, compiled_term_sets>(
             F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
-            when(Term::continuity, Continuity<D>{}), when(Term::artificial_viscosity, viscosity),
-            when(Term::laminar_viscosity, LaminarViscosity<D>{s.fluid.dynamic_viscosity}),  // the reaction to the fluid's drag
-            when(Term::barrier_force, BarrierReaction<D>{inv_barrier_dt}), when(Term::gravity, Gravity<D>{s.gravity}));
+            when<Term::continuity>(Continuity<D>{}), when<Term::artificial_viscosity>(viscosity),
+            when<Term::laminar_viscosity>(LaminarViscosity<D>{s.fluid.dynamic_viscosity}),  // the reaction to the fluid's drag
+            when<Term::barrier_force>(BarrierReaction<D>{inv_barrier_dt}), when<Term::gravity>(Gravity<D>{s.gravity}));
         solid_coupling_pass_->neighbors = {0, F};
       }
       if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)

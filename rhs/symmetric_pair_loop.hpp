@@ -157,7 +157,7 @@ template <int D, class Smoothing, class... Terms>
 [[gnu::flatten]] void sum_pairs_symmetric(HeldPairs<D>* held, Index begin, Index end, Index held_from, const Slabs<D>& slabs,
                                           const NeighborList<D>& neighbors, const Smoothing& kernel_in,
                                           const ParticleFields<D>& f_in,
-                                          PairSumsOf<D, PairFluxOf<D, Terms...>>* sums, const Terms&... terms) {
+                                          PairSumsOf<D, PairFluxOf<D, Terms...>>* sums, const Terms... terms) {
   using Flux = PairFluxOf<D, Terms...>;
   using Sums = PairSumsOf<D, Flux>;
   auto check = [](const auto& term) {

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <random>
 
+#include "cases/registry.hpp"
 #include "rhs/pair_loop.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/scene/geometry.hpp"
@@ -292,9 +293,47 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
                  r.velocity_gradient == s.velocity_gradient && r.dSdt == s.dSdt));
       }
   };
+  // Optional terms (make_pass_of) give the sums of the terms they hold, bit for bit, in a pass
+  // compiled for them and in one that checks them pair by pair; here with XSPH left out.
+  auto check_optional = [&](auto kernel) {
+    const auto& [pressure, continuity, laminar, viscosity, xsph, gravity] = fluid_terms;
+    enum Name { c, l, a, x, g };
+    constexpr std::array without_xsph{term_set({c, l, a, g})};
+    const auto optional = [&](auto name, auto term, bool held) {
+      return OptionalTerm<decltype(name)::value, decltype(term)>{{}, held ? std::optional(term) : std::nullopt};
+    };
+    using C = std::integral_constant<Name, c>;
+    using L = std::integral_constant<Name, l>;
+    using A = std::integral_constant<Name, a>;
+    using X = std::integral_constant<Name, x>;
+    using G = std::integral_constant<Name, g>;
+    const auto terms = std::tuple(optional(C{}, continuity, true), optional(L{}, laminar, true), optional(A{}, viscosity, true),
+                                  optional(X{}, xsph, false), optional(G{}, gravity, true));
+    for (bool symmetric : {false, true}) {
+      const auto expected = rates_of(std::tuple(pressure, continuity, laminar, viscosity, gravity), kernel, symmetric, list);
+      for (bool compiled : {false, true}) {
+        std::vector<RateAccumulator<D>> out(N);
+        auto pass = std::apply([&](const auto&... t) -> std::unique_ptr<PairPass<D>> {
+          const KeepRates<D> keep{&out};
+          if (symmetric && compiled) return make_pass_of<SymmetricTermsPass, D, without_xsph>(begin, end, kernel, keep, std::tuple(pressure), t...);
+          if (symmetric) return make_pass_of<SymmetricTermsPass, D>(begin, end, kernel, keep, std::tuple(pressure), t...);
+          if (compiled) return make_pass<D, without_xsph>(begin, end, kernel, keep, std::tuple(pressure), t...);
+          return make_pass<D>(begin, end, kernel, keep, std::tuple(pressure), t...);
+        }, terms);
+        REQUIRE(pass->checks_options == !compiled);
+        pass->run(list, f);
+        for (Index i = begin; i < end; ++i) {
+          const RateAccumulator<D>& r = out[std::size_t(i)];
+          const RateAccumulator<D>& e = expected[std::size_t(i)];
+          REQUIRE((r.dvdt == e.dvdt && r.drhodt == e.drhodt && r.xsph_shift == e.xsph_shift));
+        }
+      }
+    }
+  };
   auto checks = [&](auto kernel) {
     check(kernel);
     if (solid) check_held(kernel);
+    else check_optional(kernel);
   };
   if (variable_h)
     checks(PairMeanSmoothing<D, CubicSpline<D>>{h.data()});
@@ -469,4 +508,18 @@ TEST_CASE("equation of state and free-surface rule (Eq. 20, METHOD 3)", "[sph]")
   CHECK(fs.pressure(950.0, eos.pressure(950.0)) == Approx(-1e5));
   CHECK(DummyWalls::wall_pressure(-5.0) == 0.0);
   CHECK(DummyWalls::wall_pressure(5.0) == 5.0);
+}
+
+TEST_CASE("every case's default terms run passes compiled for them; other options run checked ones", "[sph]") {
+  // A case whose default terms left compiled_term_sets would run some 8 % slower a pair.
+  for (const CaseInfo& info : all_cases()) {
+    Parameters p = case_parameters(info);
+    const Scene<2> scene = info.build_2d(p);
+    const SphRhs<2> rhs(scene);
+    INFO(info.name);
+    CHECK_FALSE(rhs.checks_options());
+    p.set("xsph_epsilon", "0", "test");
+    const Scene<2> without_xsph = info.build_2d(p);
+    CHECK(SphRhs<2>(without_xsph).checks_options());
+  }
 }
