@@ -52,8 +52,6 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
     throw InputError("substeps = " + std::to_string(substeps) +
                      " (multi-rate) needs the pc or an mri integrator and a scene with fluid and solid");
   settings.substeps = multirate ? int(substeps) : 1;
-  if (scene.has(Term::density_summation) && !pc && !sph_scheme)
-    throw InputError("density = summation works with the pc, kdk, kdk2, symplectic, verlet and dual integrators only");
   if (settings.spec == "dual" && !scene.has_fluid())
     throw InputError("integrator dual needs a scene with fluid: its advection step follows the flow");
 

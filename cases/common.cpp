@@ -39,7 +39,7 @@ void declare_common_parameters(Parameters& p) {
   p.real("gravity", standard_gravity, "m/s^2", "gravitational acceleration (downwards; negative: a body force upwards)");
   p.text("kernel", "cubic", "smoothing kernel", {"cubic", "wendland"});
   p.real("h_factor", 1.3, "", "smoothing length h = h_factor dx", C::positive);
-  p.text("density", "continuity", "density by continuity (Eq. 18) or summation (Eq. 17, pc only)", {"continuity", "summation"});
+  p.text("density", "continuity", "density by continuity (Eq. 18) or summation (Eq. 17)", {"continuity", "summation"});
   p.real("xsph_epsilon", 0.5, "", "XSPH coefficient (Eq. 41); 0 switches XSPH off", C::non_negative);
   p.real("free_surface_threshold", 0.93, "", "fluid with rho < threshold rho0 gets P = 0", C::unit_interval);
   p.real("skin", 0.1, "", "Verlet skin of the neighbour list, as a fraction of the support 2h", C::non_negative);

@@ -127,6 +127,10 @@ void ArkodeErk::initialize(OdeSystem& system, double t0, Real* y) {
   if (!m.mem) throw std::runtime_error("ERKStepCreate failed");
   m.check(ERKStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "SetErrHandlerFn");
   m.check(ERKStepSetUserData(m.mem, &m), "SetUserData");
+  if (system.finishes_stages()) {
+    m.check(ERKStepSetPostprocessStageFn(m.mem, &finish_stage<Impl>), "SetPostprocessStageFn");
+    m.check(ERKStepSetPostprocessStepFn(m.mem, &finish_stage<Impl>), "SetPostprocessStepFn");
+  }
   ARKodeButcherTable table = load_table(table_);
   if (fsal_stage_added_) {
     ARKodeButcherTable completed = with_fsal_stage(table);

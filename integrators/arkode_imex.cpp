@@ -92,6 +92,10 @@ void ArkodeImex::initialize(OdeSystem& system, double t0, Real* y) {
   if (!m.mem) throw std::runtime_error("ARKStepCreate failed");
   m.check(ARKStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "SetErrHandlerFn");
   m.check(ARKStepSetUserData(m.mem, &m), "SetUserData");
+  if (system.finishes_stages()) {
+    m.check(ARKStepSetPostprocessStageFn(m.mem, &finish_stage<Impl>), "SetPostprocessStageFn");
+    m.check(ARKStepSetPostprocessStepFn(m.mem, &finish_stage<Impl>), "SetPostprocessStepFn");
+  }
   m.check(ARKStepSetTableName(m.mem, implicit_table_.c_str(), explicit_table_.c_str()), "SetTableName");
   m.check(ARKStepSetMaxNumSteps(m.mem, 1000000000L), "SetMaxNumSteps");
   attach_newton_krylov(m, {&ARKStepSVtolerances, &ARKStepSetLinearSolver, &ARKStepSetJacTimes, &ARKStepSetLSetupFrequency,

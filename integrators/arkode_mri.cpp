@@ -245,6 +245,10 @@ void ArkodeMri::initialize(OdeSystem& system, double t0, Real* y) {
   if (!m.mem) throw std::runtime_error("MRIStepCreate failed");
   m.check(MRIStepSetErrHandlerFn(m.mem, &ArkodeErrors::error_handler, static_cast<ArkodeErrors*>(&m)), "MRIStepSetErrHandlerFn");
   m.check(MRIStepSetUserData(m.mem, &m), "MRIStepSetUserData");
+  if (system.finishes_stages()) {
+    m.check(MRIStepSetPostprocessStageFn(m.mem, &finish_stage<Impl>), "SetPostprocessStageFn");
+    m.check(MRIStepSetPostprocessStepFn(m.mem, &finish_stage<Impl>), "SetPostprocessStepFn");
+  }
   if (imex_)
     attach_newton_krylov(m, {&MRIStepSVtolerances, &MRIStepSetLinearSolver, &MRIStepSetJacTimes, &MRIStepSetLSetupFrequency,
                              &MRIStepSetMaxNonlinIters},

@@ -32,4 +32,11 @@ struct ArkodeState : ArkodeErrors {
   }
 };
 
+/// The system's stage hook (OdeSystem::finish_stage) as ARKode's stage and step
+/// postprocessing function, for an adapter's Impl (user data) with an OdeSystem* system.
+template <class Impl> int finish_stage(realtype t, N_Vector y, void* data) {
+  Impl& m = *static_cast<Impl*>(data);
+  return m.call([&] { m.system->finish_stage(t, N_VGetArrayPointer(y)); });
+}
+
 }  // namespace sphfsi

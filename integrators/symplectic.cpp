@@ -122,6 +122,9 @@ void SymplecticScheme::kdk_step(double dt) {
     evaluate(t_ + 0.5 * dt, y_);
     system_->increment(y_, dt, rate_.data(), y_, drifted_);
   }
+  // The fields recomputed from the positions (density summation) at the drifted ones, before f
+  // reads them; the last kick changes no position.
+  system_->finish_stage(t, y_);
   std::copy(y_, y_ + system_->size(), point_.begin());
   evaluate(t, y_);
   system_->increment(y_, 0.5 * dt, rate_.data(), y_, kicked_);
@@ -129,7 +132,6 @@ void SymplecticScheme::kdk_step(double dt) {
     implicit_stage(*system_, t, 0.5 * dt, y_, implicit_rate_);
     add_implicit_rate();
   }
-  system_->finish_stage(t, y_);
 }
 
 void SymplecticScheme::symplectic_step(double dt) {

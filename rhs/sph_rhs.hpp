@@ -336,6 +336,7 @@ template <int D> class SphRhs final : public OdeSystem {
     }
   }
 
+  bool finishes_stages() const override { return bool(summation_pass_); }
   void finish_stage(Real, Real* y) override {
     if (!summation_pass_) return;
     unpack(y);

@@ -116,15 +116,19 @@ class OdeSystem {
   virtual void release_configuration() {}
   virtual Real max_advection_step(Real /*t*/, const Real* /*y*/) { throw std::logic_error("no advection step"); }
 
-  /// Hooks for the predictor-corrector and the schemes above. y_out = y0 + dt * rate on the
-  /// components in `part` (the others of y_out are left as they are), where the system may
-  /// apply a semi-implicit update to some fields (METHOD Eq. 28) ...
+  /// The stage hook, for every integrator: replaces the fields of a stage or step's state that
+  /// are recomputed from the others (density summation, METHOD Eq. 17), before f is evaluated
+  /// there. The pc and the SPH schemes call it after each stage, the ARKode adapters as
+  /// ARKode's stage and step postprocessing, where finishes_stages() says it does something.
+  virtual void finish_stage(Real /*t*/, Real* /*y*/) {}
+  virtual bool finishes_stages() const { return false; }
+  /// For the schemes that form their stages as y0 + dt * rate themselves (the pc and the SPH
+  /// schemes): y_out = y0 + dt * rate on the components in `part` (the others of y_out are left
+  /// as they are), where the system may apply a semi-implicit update to some fields (METHOD
+  /// Eq. 28). A Runge-Kutta stage is a combination of several rates, which this cannot take.
   virtual void increment(const Real* y0, Real dt, const Real* rate, Real* y_out, const ComponentRanges& part) {
     for_each_component(part, [&](std::size_t k) { y_out[k] = y0[k] + dt * rate[k]; });
   }
-  /// ... and replace fields that are recomputed from the others after each stage (density
-  /// summation, METHOD Eq. 17).
-  virtual void finish_stage(Real /*t*/, Real* /*y*/) {}
 };
 
 }  // namespace sphfsi

@@ -15,7 +15,7 @@ namespace sphfsi {
 /// The physical terms a scene can switch on (METHOD.md section in brackets).
 enum class Term {
   continuity,            // Eq. 18
-  density_summation,     // Eq. 17 (predictor-corrector only), replaces continuity for fluid
+  density_summation,     // Eq. 17, replaces continuity for fluid (OdeSystem::finish_stage)
   pressure_force,        // Eq. 19, first sum
   laminar_viscosity,     // Eq. 19, second sum
   artificial_viscosity,  // Eq. 22

@@ -99,10 +99,6 @@ class BadInput(unittest.TestCase):
                                 "takes the barrier force explicitly", "barrier_dt=stable")
         self.assert_input_error(run("run", "dam-break", *mri, "--set", "dt=1e-4", *self.out()), "mri", "fluid and solid")
 
-    def test_summation_needs_pc(self):
-        self.assert_input_error(run("run", "dam-break", "--set", "density=summation", "--integrator",
-                                    "erk:ARKODE_HEUN_EULER_2_1_2", *self.out()), "summation")
-
     def test_particles_outside_the_domain(self):
         self.assert_input_error(run("run", "dam-break", "--set", "column_height=0.7", *self.out()),
                                 "outside the domain")
@@ -175,6 +171,29 @@ class BadInput(unittest.TestCase):
                     f.write(text)
                 self.assert_input_error(run("run", path, *self.out(name)), *words)
         self.assert_input_error(run("run", os.path.join(self.tmp, "missing.toml"), *self.out("m")), "cannot read")
+
+
+class DensitySummation(unittest.TestCase):
+    def test_every_integrator_family_sums_the_densities(self):
+        """density = summation under an ARKode table and an SPH scheme as under pc: the surge
+        front of the dam break at 0.1 s (dx = 1 cm) within 0.05 dx of pc's. Catches an integrator
+        that does not call the stage hook (OdeSystem::finish_stage): its densities stay at rest,
+        the water has no pressure and falls freely."""
+        tmp = tempfile.mkdtemp(prefix="sphfsi-cli-")
+        try:
+            fronts = {}
+            for integrator in ["pc", "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3", "kdk2"]:
+                out = os.path.join(tmp, integrator.replace(":", "_"))
+                result = run("run", "dam-break", "--set", "density=summation", "--set", "dx=0.01", "--set", "t_end=0.1",
+                             "--integrator", integrator, "--no-plot", "--quiet", "--out", out)
+                self.assertEqual(result.returncode, 0, result.stderr)
+                with open(os.path.join(out, "probes.csv")) as f:
+                    rows = list(csv.DictReader(f))
+                fronts[integrator] = float(rows[-1]["surge_front_m"])
+            for integrator, front in fronts.items():
+                self.assertLess(abs(front - fronts["pc"]), 0.05 * 0.01, (integrator, fronts))
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 class Divergence(unittest.TestCase):

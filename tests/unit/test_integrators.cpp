@@ -171,6 +171,62 @@ TEST_CASE("MRI: bad settings are input errors", "[integrator]") {
   CHECK_THROWS_AS(mri->initialize(single, 0.0, y.data()), InputError);
 }
 
+/// The oscillator with a copy c of its position as a third field, which the stage hook
+/// recomputes (as density summation recomputes densities) and the acceleration reads:
+/// v' = -w^2 c, c' = 0. With the hook at every stage and step, an integrator follows the plain
+/// oscillator to the bit; without it c keeps x(0) and the motion is another.
+struct RecomputedCopy final : OdeSystem {
+  double w = 2.0;
+  long finished = 0;
+  std::size_t size() const override { return 3; }
+  void rhs(Real, const Real* y, Real* ydot) override {
+    ydot[0] = y[1];
+    ydot[1] = -w * w * y[2];
+    ydot[2] = 0.0;
+  }
+  Real max_stable_step(Real, const Real*) override { return 0.5 / w; }
+  void component_scales(Real* s) const override { s[0] = s[2] = 1.0, s[1] = w; }
+  Kinematics kinematics() const override { return {{{0, 1}}, {{1, 2}}, {}}; }
+  bool finishes_stages() const override { return true; }
+  void finish_stage(Real, Real* y) override {
+    y[2] = y[0];
+    ++finished;
+  }
+};
+
+TEST_CASE("the stage hook: every integrator recomputes a field at each stage and step before f reads it", "[integrator]") {
+  for (const char* spec : {"pc", "kdk2", "symplectic", "erk:ARKODE_HEUN_EULER_2_1_2", "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3",
+                           "erk:RDPK3SpFSAL35"}) {
+    INFO(spec);
+    IntegratorSettings s;
+    s.spec = spec;
+    s.fixed_step = 0.05;
+    Oscillator plain;
+    RecomputedCopy copy;
+    std::vector<Real> a = {1.0, 0.0}, b = {1.0, 0.0, 1.0};
+    auto ia = make_integrator(s), ib = make_integrator(s);
+    ia->initialize(plain, 0.0, a.data());
+    ib->initialize(copy, 0.0, b.data());
+    ia->advance_to(1.0);
+    ib->advance_to(1.0);
+    CHECK((b[0] == a[0] && b[1] == a[1] && b[2] == b[0]));
+    CHECK(copy.finished >= 20);  // at least once a step
+  }
+  // Adaptive: other norms, so other steps than the plain oscillator's; the hook's field still
+  // follows the position, and the solution its accuracy.
+  IntegratorSettings s;
+  s.spec = "erk:ARKODE_BOGACKI_SHAMPINE_4_2_3";
+  s.rtol = 1e-8;
+  s.atol = 1e-10;
+  RecomputedCopy copy;
+  std::vector<Real> y = {1.0, 0.0, 1.0};
+  auto integrator = make_integrator(s);
+  integrator->initialize(copy, 0.0, y.data());
+  integrator->advance_to(1.0);
+  CHECK(y[2] == y[0]);
+  CHECK(std::abs(y[0] - std::cos(2.0)) < 1e-6);
+}
+
 TEST_CASE("predictor-corrector is second order", "[integrator]") {
   CHECK(observed_order("pc", 0.01) == Approx(2.0).margin(0.1));
 }
