@@ -51,8 +51,9 @@ if(SPHFSI_NATIVE)
   target_compile_options(sphfsi_warnings INTERFACE -march=native)
 endif()
 if(SPHFSI_SANITIZE)
-  # -O1: instrumented -O2 builds of the templated passes take very long to compile.
-  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g")
+  # -O2 (Eigen's small matrices inlined): at -O1 the solid cases ran 25-50 times slower than
+  # the Release build.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
   set(sphfsi_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_compile_options(sphfsi_warnings INTERFACE ${sphfsi_sanitizers})
   target_link_options(sphfsi_warnings INTERFACE ${sphfsi_sanitizers})
