@@ -296,7 +296,13 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
   // Optional terms (make_pass_of) give the sums of the terms they hold, bit for bit, in a pass
   // compiled for them and in one that checks them pair by pair; here with XSPH left out.
   auto check_optional = [&](auto kernel) {
-    const auto& [pressure, continuity, laminar, viscosity, xsph, gravity] = fluid_terms;
+    // Named copies, not a structured binding: clang 14 cannot capture one in a lambda.
+    const auto pressure = std::get<0>(fluid_terms);
+    const auto continuity = std::get<1>(fluid_terms);
+    const auto laminar = std::get<2>(fluid_terms);
+    const auto viscosity = std::get<3>(fluid_terms);
+    const auto xsph = std::get<4>(fluid_terms);
+    const auto gravity = std::get<5>(fluid_terms);
     enum Name { c, l, a, x, g };
     constexpr std::array without_xsph{term_set({c, l, a, g})};
     const auto optional = [&](auto name, auto term, bool held) {
