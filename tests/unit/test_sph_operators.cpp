@@ -517,7 +517,8 @@ TEST_CASE("equation of state and free-surface rule (Eq. 20, METHOD 3)", "[sph]")
 }
 
 TEST_CASE("every case's default terms run passes compiled for them; other options run checked ones", "[sph]") {
-  // A case whose default terms left compiled_term_sets would run some 8 % slower a pair.
+  // A case whose default terms left compiled_term_sets would run the checked passes
+  // (docs/performance.md, "Optional terms").
   for (const CaseInfo& info : all_cases()) {
     Parameters p = case_parameters(info);
     const Scene<2> scene = info.build_2d(p);
