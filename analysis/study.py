@@ -151,6 +151,27 @@ def member_status(folder):
         return ""
 
 
+class Members(dict):
+    """Members by name, each its settings (key=value), and what each varies as data
+    (`varies[name]`: the integrator's label, alpha, the step or tolerance), which the tables
+    read instead of parsing it back from the name."""
+
+    def __init__(self):
+        super().__init__()
+        self.varies = {}
+
+    def add(self, name, sets, **varies):
+        self[name] = sets
+        self.varies[name] = varies
+
+    def only(self, names):
+        kept = Members()
+        for n in self:
+            if n in names:
+                kept.add(n, self[n], **self.varies[n])
+        return kept
+
+
 def run_members(a, case, common, members):
     """members: {name: [key=value, ...]}. Runs those that have not ended. Returns their folders."""
     base = os.path.join(a.out, "members")
@@ -313,14 +334,14 @@ def stability(a):
                 st["next"] = down if down >= 0 and st["stable"] is None else None
 
     # Adaptive runs: every ERK table at each rtol, the scene's step limit (cfl) as the cap.
-    adaptive = {}
+    adaptive = Members()
     for lab, spec, *_ in integrators:
         if spec not in ADAPTIVE:
             continue
         for al in alphas:
             for rt in (a.rtols.split(",") if a.rtols else RTOLS):
-                adaptive[f"{lab}_alpha{al}_rtol{rt}"] = [f"integrator={spec}", f"alpha={al}", "dt=auto",
-                                                         f"rtol={rt}", f"atol={rt}"]
+                adaptive.add(f"{lab}_alpha{al}_rtol{rt}", [f"integrator={spec}", f"alpha={al}", "dt=auto",
+                                                           f"rtol={rt}", f"atol={rt}"], integrator=lab, alpha=al, rtol=rt)
     adaptive_folders = run_members(a, case, common, adaptive) if not a.no_adaptive else {}
 
     rows = []
@@ -340,9 +361,7 @@ def stability(a):
                      "verdict": verdict, "reason": reason, "t_fail_s": t_fail, **statistics(os.path.join(a.out, "members", name))})
     for name, folder in adaptive_folders.items():
         verdict, reason, t_fail = judge(folder)
-        lab, rest = name.split("_alpha")
-        al, rt = rest.split("_rtol")
-        runs.append({"member": name, "integrator": lab, "alpha": al, "rtol": rt, "verdict": verdict, "reason": reason,
+        runs.append({"member": name, **adaptive.varies[name], "verdict": verdict, "reason": reason,
                      "t_fail_s": t_fail, **statistics(folder)})
     write_csv(os.path.join(a.out, "stability_runs.csv"), runs)
 
@@ -423,22 +442,24 @@ def work_precision(a):
     record = dry_run(a, case, sets)
     unit = record["unit_cfl_step_s"]
     common = sets + probe_settings(sets)
-    members = {"reference": ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10",
-                             f"cfl={a.reference_cfl:g}"]}
+    members = Members()
+    members.add("reference", ["integrator=erk:ARKODE_VERNER_8_5_6", "dt=auto", "rtol=1e-10", "atol=1e-10",
+                              f"cfl={a.reference_cfl:g}"])
     fixed = [float(c) for c in a.fixed_cfls.split(",")]
     for lab, spec, *_ in integrators_for(case, a.integrators):
         for c in fixed:
-            members[f"{lab}_cfl{c:g}"] = [f"integrator={spec}", f"dt={c * unit:.9g}"]
+            members.add(f"{lab}_cfl{c:g}", [f"integrator={spec}", f"dt={c * unit:.9g}"], integrator=lab, setting=f"cfl{c:g}")
         if spec in ADAPTIVE and not a.no_adaptive:
             for rt in (a.rtols.split(",") if a.rtols else ["1e-3", "1e-5", "1e-7"]):
-                members[f"{lab}_rtol{rt}"] = [f"integrator={spec}", "dt=auto", f"rtol={rt}", f"atol={rt}"]
+                members.add(f"{lab}_rtol{rt}", [f"integrator={spec}", "dt=auto", f"rtol={rt}", f"atol={rt}"],
+                            integrator=lab, setting=f"rtol{rt}")
     for lab, spec_sets, ladder in MULTIRATE if case == "elastic-gate" else []:
         if chosen(lab):
             for c in ladder:
-                members[f"{lab}_cfl{c:g}"] = spec_sets + [f"dt={c * unit:.9g}"]
+                members.add(f"{lab}_cfl{c:g}", spec_sets + [f"dt={c * unit:.9g}"], integrator=lab, setting=f"cfl{c:g}")
     if a.quick:  # the test suite: two steps of pc and Heun-Euler, one of BS3, one tolerance of DP5
-        members = {k: v for k, v in members.items() if k in ("reference", "pc_cfl0.2", "pc_cfl0.1", "heun-euler_cfl0.2",
-                                                              "heun-euler_cfl0.1", "bs3_cfl0.2", "dp5_rtol1e-5")}
+        members = members.only(("reference", "pc_cfl0.2", "pc_cfl0.1", "heun-euler_cfl0.2", "heun-euler_cfl0.1",
+                                 "bs3_cfl0.2", "dp5_rtol1e-5"))
     folders = run_members(a, case, common, members)
     ref = read_probes(folders["reference"])
     floor = data_error(case, folders["reference"])
@@ -446,9 +467,8 @@ def work_precision(a):
     for name, folder in folders.items():
         if name == "reference":
             continue
-        lab, setting = name.split("_", 1)
         verdict, reason, _ = judge(folder)
-        row = {"member": name, "integrator": lab, "setting": setting, "verdict": verdict, **statistics(folder)}
+        row = {"member": name, **members.varies[name], "verdict": verdict, **statistics(folder)}
         if verdict == "stable":
             row["error_vs_reference"] = history_error(case, read_probes(folder), ref)
             row["error_vs_data"] = data_error(case, folder)
@@ -513,14 +533,17 @@ def alpha(a):
     case, sets, alphas, about = target_settings(a)
     common = sets + probe_settings(sets)
     chosen = integrators_for(case, a.integrators or "pc,bs3,dp5")
-    members = {f"{lab}_alpha{al}": [f"integrator={spec}", f"alpha={al}"] for lab, spec, *_ in chosen for al in alphas}
+    members = Members()
+    for lab, spec, *_ in chosen:
+        for al in alphas:
+            members.add(f"{lab}_alpha{al}", [f"integrator={spec}", f"alpha={al}"], integrator=lab, alpha=al)
     folders = run_members(a, case, common, members)
     plt = pyplot()
     fig, axes = plt.subplots(1, len(chosen), figsize=(5 * len(chosen), 4), sharey=True, squeeze=False)
     column = "tip_uy" if case in ("oscillating-plate", "elastic-gate") else "surge_front_m"
     rows = []
     for name, folder in folders.items():
-        lab, al = name.split("_alpha")
+        lab, al = members.varies[name]["integrator"], members.varies[name]["alpha"]
         verdict, reason, t_fail = judge(folder)
         res = (read_record(folder).get("results") or {})
         rows.append({"integrator": lab, "alpha": al, "verdict": verdict, "reason": reason, "t_fail_s": t_fail,
