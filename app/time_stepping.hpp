@@ -44,13 +44,16 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
   // ARKStep's pairs and MRIStep's ImEx couplings take the implicit part implicitly, always.
   const bool imex = detail::starts_with(settings.spec, "ark:") || (mri && ArkodeMri::is_imex(settings.spec.substr(4)));
   const bool fluid_and_solid = scene.has_fluid() && scene.has_solid();
-  // substeps = 0: as many as the solid's limit needs, which for a single-rate scheme is one.
+  // substeps = 0: as many as the solid's limit needs for the pc, which for a single-rate scheme
+  // is one. kdk2 and dual sub-cycle the solid only when asked for a number of sub-steps: at the
+  // paper's set-up their multi-rate form was no faster and less accurate (docs/integrators.md).
   const long substeps = p.get_integer("substeps");
-  const bool multirate = (pc && fluid_and_solid && substeps != 1) || mri;
+  const bool sph_sub_cycles = (settings.spec == "kdk2" || settings.spec == "dual") && substeps > 1;
+  const bool multirate = (fluid_and_solid && ((pc && substeps != 1) || sph_sub_cycles)) || mri;
   if (mri && !fluid_and_solid) throw InputError("the mri integrators need a scene with fluid and solid");
   if (substeps > 1 && !multirate)
     throw InputError("substeps = " + std::to_string(substeps) +
-                     " (multi-rate) needs the pc or an mri integrator and a scene with fluid and solid");
+                     " (multi-rate) needs the pc, kdk2, dual or an mri integrator and a scene with fluid and solid");
   settings.substeps = multirate ? int(substeps) : 1;
   if (settings.spec == "dual" && !scene.has_fluid())
     throw InputError("integrator dual needs a scene with fluid: its advection step follows the flow");
@@ -59,8 +62,8 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
   if (scene.has(Term::barrier_force)) {
     SolidOptions& o = scene.solid_options;
     // The first step: the fixed one, or the CFL step at rest of the waves it is limited by
-    // (the fluid's when the pc sub-cycles the gate).
-    const Real c = pc && multirate ? scene.fluid.sound_speed : std::max(scene.fluid.sound_speed, scene.solid.wave_speed());
+    // (the fluid's when the gate is sub-cycled).
+    const Real c = multirate && !mri ? scene.fluid.sound_speed : std::max(scene.fluid.sound_speed, scene.solid.wave_speed());
     const Real step = settings.fixed_step > 0.0 ? settings.fixed_step
                                                 : p.get_real("cfl") * p.get_real("h_factor") * scene.spacing / c;
     const Real gain = std::max(1.0, barrier_gain(scene));

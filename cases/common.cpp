@@ -25,7 +25,7 @@ void declare_common_parameters(Parameters& p) {
   p.text("integrator", "pc", "pc, kdk (leapfrog kick-drift-kick, one evaluation), kdk2 (leapfrog, velocities kicked, the rest drifted; two evaluations), symplectic (DualSPHysics' symplectic position Verlet), verlet (DualSPHysics' Verlet), dual (SPHinXsys' dual-criteria time stepping: kdk2 acoustic steps, the pair configuration held over each advection step), erk:TABLE_NAME (an ARKode explicit Butcher table), ark:PAIR (ARKode ARKStep ImEx, e.g. ark:ark324: the barrier force implicit) or mri:COUPLING (ARKode MRIStep, fluid slow, solid fast)");
   p.integer("verlet_steps", 40, "verlet integrator: one forward-Euler step every this many steps", C::positive);
   p.real("advection_cfl", 0.25, "", "dual integrator: advection step advection_cfl h / max(|v|max, v_ref, nu / h), the pair configuration held over it", C::positive);
-  p.integer("substeps", 1, "multi-rate solid sub-steps: pc, per fluid step dt (1: single-rate); mri, per stage interval; 0: as many as the solid's limit at substep_cfl needs (one for the single-rate integrators)", C::non_negative);
+  p.integer("substeps", 1, "multi-rate solid sub-steps: pc, per fluid step dt (1: single-rate); kdk2 and dual, per step when 2 or more; mri, per stage interval; 0: as many as the solid's limit at substep_cfl needs (pc; one for the single-rate integrators)", C::non_negative);
   p.real("rtol", 1e-4, "", "relative tolerance of adaptive ERK runs", C::positive);
   p.real("atol", 1e-4, "", "absolute tolerance of adaptive ERK runs, in units of each field's scale (dx, sqrt(g H), rho0)", C::positive);
   p.real("cfl", 0.2, "", "C_cfl of the step limit dt <= C_cfl h / (c0 + |v|max)", C::positive);

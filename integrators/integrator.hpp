@@ -36,7 +36,7 @@ using StopRequest = std::function<bool()>;
 struct IntegratorSettings {
   std::string spec = "pc";  // "pc", "kdk", "kdk2", "symplectic", "verlet", "dual", "erk:TABLE", "ark:PAIR", "mri:COUPLING"
   double fixed_step = 0.0;  // > 0: fixed step [s]; 0: CFL limit (pc, symplectic.hpp) or adaptive (erk, ark)
-  int substeps = 1;         // pc: fast sub-steps per step (multi-rate); 0: from the stability limits
+  int substeps = 1;         // pc, kdk2, dual: fast sub-steps per step (multi-rate); 0: from the stability limits
   double rtol = 1e-4;
   double atol = 1e-4;       // times each component's natural scale
   bool implicit = false;    // pc and symplectic.hpp's schemes: the system's implicit part (OdeSystem::solve_implicit)

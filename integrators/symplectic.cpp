@@ -27,8 +27,15 @@ std::optional<SymplecticScheme::Kind> SymplecticScheme::kind_named(const std::st
 }
 
 SymplecticScheme::SymplecticScheme(Kind kind, const IntegratorSettings& settings)
-    : kind_(kind), implicit_(settings.implicit), verlet_steps_(settings.verlet_steps), advection_cfl_(settings.advection_cfl) {
+    : kind_(kind),
+      implicit_(settings.implicit),
+      verlet_steps_(settings.verlet_steps),
+      advection_cfl_(settings.advection_cfl),
+      substeps_(settings.substeps) {
   lattice_.step = settings.fixed_step;
+  if (multirate() && kind_ != Kind::kdk2 && kind_ != Kind::dual)
+    throw InputError("substeps = " + std::to_string(substeps_) + ": of the SPH codes' schemes only kdk2 and dual sub-cycle a fast part");
+  if (substeps_ < 0) throw InputError("substeps = " + std::to_string(substeps_) + ": sub-steps are 0 (from the limits) or more");
   if (kind_ == Kind::verlet && verlet_steps_ < 1)
     throw InputError("verlet_steps = " + std::to_string(verlet_steps_) + ": the verlet scheme needs a forward-Euler step every 1 or more steps");
   if (kind_ == Kind::dual && !(advection_cfl_ > 0.0))
@@ -48,6 +55,12 @@ std::string SymplecticScheme::notes() const {
     out << "kdk2 acoustic steps inside advection steps of " << advection_cfl_
         << " h / max(|v|, v_ref); the pair configuration (neighbours, kernel values and gradients) held over each "
            "advection step from its start: an approximation of f";
+  if (multirate()) {
+    out << (out.tellp() > 0 ? "; " : "") << "multi-rate: the fast part sub-cycled ";
+    if (substeps_ > 0) out << substeps_ << " times a step";
+    else out << "as often as its limit needs";
+    out << " (r-RESPA), the slow rate's kicks at the step's ends";
+  }
   if (implicit_) out << (out.tellp() > 0 ? "; " : "") << "ImEx: the system's implicit part by backward Euler over each kick that ends a stage";
   return out.str();
 }
@@ -79,6 +92,15 @@ void SymplecticScheme::start(OdeSystem& system, double t0, Real* y) {
   std::sort(fixed.begin(), fixed.end(), [](const ComponentRange& a, const ComponentRange& b) { return a.begin < b.begin; });
   kicked_ = kind_ == Kind::kdk2 || kind_ == Kind::dual ? v : complement(fixed, system.size());
   drifted_ = complement(kicked_, system.size());
+  if (multirate()) {
+    if (!system.has_fast_part()) throw InputError("multi-rate " + name() + " (substeps != 1) needs a system with a fast part");
+    const ComponentRanges fast = system.fast_components();
+    fast_kicked_ = intersection(kicked_, fast);
+    fast_drifted_ = intersection(drifted_, fast);
+    slow_drifted_ = intersection(drifted_, complement(fast, system.size()));
+    slow_.assign(system.size(), 0.0);
+    fast_.assign(system.size(), 0.0);
+  }
   rate_.assign(system.size(), 0.0);
   implicit_rate_.assign(system.size(), 0.0);
   point_.assign(y, y + system.size());
@@ -91,8 +113,24 @@ void SymplecticScheme::evaluate(double t, const Real* y) {
   ++stats_.rhs_evaluations;
 }
 
+void SymplecticScheme::evaluate_slow(double t, const Real* y) {
+  if (implicit_) system_->rhs_slow_explicit(t, y, slow_.data());
+  else system_->rhs_slow(t, y, slow_.data());
+  ++stats_.rhs_evaluations;
+}
+
+void SymplecticScheme::evaluate_fast(double t, const Real* y) {
+  system_->rhs_fast(t, y, fast_.data());
+  ++stats_.fast_evaluations;
+}
+
 void SymplecticScheme::add_implicit_rate() {
-  if (implicit_) for_each_component(system_->all_components(), [&](std::size_t k) { rate_[k] += implicit_rate_[k]; });
+  std::vector<Real>& rate = multirate() ? slow_ : rate_;
+  if (implicit_) for_each_component(system_->all_components(), [&](std::size_t k) { rate[k] += implicit_rate_[k]; });
+}
+
+double SymplecticScheme::stable_step() {
+  return multirate() ? system_->max_slow_step(t_, y_) : system_->max_stable_step(t_, y_);
 }
 
 void SymplecticScheme::initialize(OdeSystem& system, double t0, Real* y) {
@@ -102,7 +140,11 @@ void SymplecticScheme::initialize(OdeSystem& system, double t0, Real* y) {
   // kdk's first kick and verlet's first drift take f_I at y_0.
   if (implicit_ && kind_ != Kind::symplectic) system.rhs_implicit(t0, y, implicit_rate_.data());
   if (kind_ == Kind::dual) hold_configuration();
-  if (kind_ == Kind::kdk || kind_ == Kind::kdk2 || kind_ == Kind::dual) {
+  if (multirate()) {
+    evaluate_fast(t0, y);
+    evaluate_slow(t0, y);
+    add_implicit_rate();
+  } else if (kind_ == Kind::kdk || kind_ == Kind::kdk2 || kind_ == Kind::dual) {
     evaluate(t0, y);
     add_implicit_rate();
   }
@@ -128,6 +170,36 @@ void SymplecticScheme::kdk_step(double dt) {
   std::copy(y_, y_ + system_->size(), point_.begin());
   evaluate(t, y_);
   system_->increment(y_, 0.5 * dt, rate_.data(), y_, kicked_);
+  if (implicit_) {
+    implicit_stage(*system_, t, 0.5 * dt, y_, implicit_rate_);
+    add_implicit_rate();
+  }
+}
+
+void SymplecticScheme::multirate_kdk_step(double dt, int m) {
+  const double t = t_ + dt, h = dt / m;
+  // The slow kick of every velocity; the slow part's drift with its rates at the half-kicked
+  // velocities, which also give the fast part's slow drift rates (held over the sub-steps).
+  system_->increment(y_, 0.5 * dt, slow_.data(), y_, kicked_);
+  evaluate_slow(t_ + 0.5 * dt, y_);
+  system_->increment(y_, dt, slow_.data(), y_, slow_drifted_);
+  // kdk2 sub-steps; each end's fast rate kicks twice: the end of its sub-step, the next one's start.
+  for (int k = 0; k < m; ++k) {
+    system_->increment(y_, 0.5 * h, fast_.data(), y_, fast_kicked_);
+    evaluate_fast(t_ + (k + 0.5) * h, y_);
+    for_each_component(fast_drifted_, [&](std::size_t c) { rate_[c] = fast_[c] + slow_[c]; });
+    system_->increment(y_, h, rate_.data(), y_, fast_drifted_);
+    if (k + 1 == m) break;
+    evaluate_fast(t_ + (k + 1) * h, y_);
+    system_->increment(y_, 0.5 * h, fast_.data(), y_, fast_kicked_);
+  }
+  system_->finish_stage(t, y_);
+  // Both rates at one point (the checkpoint's): the last fast kick and the slow one from there.
+  std::copy(y_, y_ + system_->size(), point_.begin());
+  evaluate_fast(t, y_);
+  evaluate_slow(t, y_);
+  system_->increment(y_, 0.5 * h, fast_.data(), y_, fast_kicked_);
+  system_->increment(y_, 0.5 * dt, slow_.data(), y_, kicked_);
   if (implicit_) {
     implicit_stage(*system_, t, 0.5 * dt, y_, implicit_rate_);
     add_implicit_rate();
@@ -195,7 +267,7 @@ void SymplecticScheme::step_to(double t_out) {
     const long steps = std::max(1L, long(advection / lattice_.step + 1e-9));
     t_end = std::min(t_out, lattice_.t0 + double(lattice_.taken + steps) * lattice_.step);
   } else {
-    limit = system_->max_stable_step(t_, y_);  // the first acoustic step's too
+    limit = stable_step();  // the first acoustic step's too
     const double step = 0.99 * limit;
     const double planned = advection < step ? advection : std::floor(advection / step) * step;
     if (t_ + planned < t_out - 1e-9 * planned) t_end = t_ + planned;
@@ -210,7 +282,7 @@ void SymplecticScheme::acoustic_step(double t_end, double known_limit) {
   if (kind_ == Kind::symplectic || kind_ == Kind::verlet) evaluate(t_, y_);
   const NextStep next = lattice_.next(t_, t_end, [&] {
     ++stats_.stability_limited;
-    const double limit = known_limit > 0.0 ? known_limit : system_->max_stable_step(t_, y_);
+    const double limit = known_limit > 0.0 ? known_limit : stable_step();
     if (kind_ != Kind::dual) return limit;
     // Equal steps to the advection step's end.
     const double rest = t_end - t_;
@@ -220,7 +292,12 @@ void SymplecticScheme::acoustic_step(double t_end, double known_limit) {
   switch (kind_) {
     case Kind::kdk:
     case Kind::kdk2:
-    case Kind::dual: kdk_step(dt); break;
+    case Kind::dual:
+      if (multirate())
+        multirate_kdk_step(dt, substeps_ > 0 ? substeps_ : std::max(1, int(std::ceil(dt / system_->max_fast_step(t_, y_) - 1e-9))));
+      else
+        kdk_step(dt);
+      break;
     case Kind::symplectic: symplectic_step(dt); break;
     case Kind::verlet: verlet_step(dt); break;
   }
@@ -268,9 +345,14 @@ void SymplecticScheme::restore(OdeSystem& system, const IntegratorState& s, cons
   if (kind_ == Kind::kdk || kind_ == Kind::kdk2 || kind_ == Kind::dual) {
     // The kick's rate again, where it was taken (the system's state for increment with it).
     vector("rate_point", point_);
-    const long counted = stats_.rhs_evaluations;
-    evaluate(t_, point_.data());
-    stats_.rhs_evaluations = counted;
+    const IntegratorStats counted = stats_;
+    if (multirate()) {
+      evaluate_fast(t_, point_.data());
+      evaluate_slow(t_, point_.data());
+    } else {
+      evaluate(t_, point_.data());
+    }
+    stats_ = counted;
     add_implicit_rate();
   }
 }

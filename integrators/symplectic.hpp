@@ -56,6 +56,18 @@ namespace sphfsi {
 /// lag the positions by up to one advection step. With a fixed dt an advection step is the
 /// largest whole number of them, at least one.
 ///
+/// Multi-rate kdk2 and dual (substeps != 1, a system with a fast part): the fast part (a
+/// solid's own waves) is sub-cycled inside each step, as multiple time stepping (r-RESPA) does
+/// for molecular dynamics and SPHinXsys for its solids. The slow rate f_s kicks every velocity
+/// by dt/2 at both ends of the step; in between the slow part's other components drift with
+/// f_s at the half-kicked velocities, and the fast part takes m kdk2 sub-steps of h = dt/m with
+/// its own rate f_f plus that slow drift rate (the coupling's density rate on a solid):
+///   v += dt/2 f_s(n);  Q_s += dt f_s(Q_n, v);  m times: v_f += h/2 f_f, Q_f += h (f_f + f_s), v_f += h/2 f_f;
+///   v += dt/2 f_s(n+1),
+/// each f_f of the sub-step's own state, the last of them and f_s(n+1) at the same point. With
+/// m = 1 it is kdk2 on f_s + f_f. m = substeps, or (substeps = 0) as many as the fast part's
+/// limit needs (OdeSystem::max_fast_step) at a step from the slow part's (max_slow_step).
+///
 /// Each takes a fixed dt or the system's stability limit at each step's start. The stresses
 /// follow the system's increment (METHOD Eq. 28 where pc uses it), with D and W of the rate the
 /// kick uses. ImEx (implicit = true): the stiff part f_I (velocities alone, its coefficients
@@ -91,10 +103,18 @@ class SymplecticScheme final : public Integrator {
   /// dual: holds the system's configuration at y_ (kept for a checkpoint in configuration_).
   void hold_configuration();
   void kdk_step(double dt);
+  /// kdk2's step with the fast part sub-cycled m times (above).
+  void multirate_kdk_step(double dt, int m);
+  bool multirate() const { return substeps_ != 1; }
+  /// The stability limit of a step: the slow part's when multi-rate.
+  double stable_step();
   void symplectic_step(double dt);
   void verlet_step(double dt);
   /// f or f_E (ImEx) at (t, y) into rate_.
   void evaluate(double t, const Real* y);
+  /// Multi-rate: the slow rate (f_s, or its f_E) at (t, y) into slow_; the fast one into fast_.
+  void evaluate_slow(double t, const Real* y);
+  void evaluate_fast(double t, const Real* y);
   /// rate_ += f_I kept from the last implicit stage (ImEx).
   void add_implicit_rate();
   /// f(kq, kv) for every position component kq and the component kv of its velocity.
@@ -104,6 +124,7 @@ class SymplecticScheme final : public Integrator {
   bool implicit_;
   int verlet_steps_;
   double advection_cfl_;
+  int substeps_;  // 1: single-rate; 0: from the limits
   StepLattice lattice_;
   OdeSystem* system_ = nullptr;
   Real* y_ = nullptr;
@@ -112,6 +133,9 @@ class SymplecticScheme final : public Integrator {
   // The components the kicks change: kdk, verlet: all but the positions; kdk2: the velocities;
   // symplectic: all but positions and densities. kdk2's drift changes the others.
   ComponentRanges kicked_, drifted_;
+  // Multi-rate: the fast part's kicked and drifted components, and the slow part's drifted ones.
+  ComponentRanges fast_kicked_, fast_drifted_, slow_drifted_;
+  std::vector<Real> slow_, fast_;  // multi-rate: the last slow and fast rates
   std::vector<Real> rate_, implicit_rate_;
   // kdk: the point the kick's rate was taken at; symplectic: the midpoint; verlet: p_{n-1}.
   std::vector<Real> point_, scratch_;

@@ -34,6 +34,16 @@ inline ComponentRanges complement(const ComponentRanges& part, std::size_t n) {
   if (next < n) gaps.push_back({next, n});
   return gaps;
 }
+/// The components in both parts (each of increasing ranges), in increasing ranges.
+inline ComponentRanges intersection(const ComponentRanges& a, const ComponentRanges& b) {
+  ComponentRanges both;
+  for (const ComponentRange& r : a)
+    for (const ComponentRange& s : b) {
+      const std::size_t begin = std::max(r.begin, s.begin), end = std::min(r.end, s.end);
+      if (begin < end) both.push_back({begin, end});
+    }
+  return both;
+}
 /// f(k) for every component k of the part, on a team of threads when the part is worth one:
 /// `terms` is how many values f sums per component (1: a few operations, as y0 + dt rate).
 template <class F> void for_each_component(const ComponentRanges& part, F f, std::size_t terms = 1) {

@@ -6,6 +6,7 @@ import glob
 import json
 import os
 import random
+import re
 import resource
 import shutil
 import signal
@@ -137,7 +138,7 @@ class KillAndResume(RunFolders):
     def whole_and_resumed(self, case, integrator, sets, t_end, t_half):
         """The run to t_end, and the same run stopped at t_half and resumed with t_end: their folders."""
         args = ["--integrator", *integrator.split()] + sets
-        tag = case + "-" + integrator.split()[0].replace(":", "-")
+        tag = case + "-" + re.sub(r"[^A-Za-z0-9.=]+", "-", integrator)
         reference, out = self.path(tag + "-reference"), self.path(tag + "-resumed")
         self.assertEqual(sphfsi("run", case, *args, "--set", f"t_end={t_end}", "--out", reference).returncode, 0)
         self.assertEqual(sphfsi("run", case, *args, "--set", f"t_end={t_half}", "--out", out).returncode, 0)
@@ -178,7 +179,8 @@ class KillAndResume(RunFolders):
         # kdk's reused rate, verlet's earlier level and dual's held configuration are kept in the
         # checkpoint beside y; the gate has the implicit barrier and the solid's Eq. 28 stress
         # update, the plate the artificial stress. A scheme that saved y alone would resume a
-        # different run. dual needs fluid: the gate only.
+        # different run. dual needs fluid, and the multi-rate dual (its slow and fast rates kept at
+        # one point) a solid beside it: the gate only.
         for case, sets, t_end, t_half in [
                 ("elastic-gate", ["--set", "dx=0.0025", "--set", "dx_solid=0.00125", "--set", "frame_interval=0.001",
                                   "--set", "checkpoint_interval=0.002"], 0.004, 0.002),
@@ -186,7 +188,8 @@ class KillAndResume(RunFolders):
                                        "--set", "checkpoint_interval=0.01"], 0.04, 0.02)]:
             # kdk (densities and stresses kicked with the velocities) is stable on these at small steps only.
             for integrator in ["kdk --set dt=auto --set cfl=0.05", "kdk2", "symplectic", "verlet --set verlet_steps=7",
-                               "dual --set dt=auto --set cfl=1"][:5 if case == "elastic-gate" else 4]:
+                               "dual --set dt=auto --set cfl=1",
+                               "dual --set dt=auto --set cfl=1 --set substeps=3"][:6 if case == "elastic-gate" else 4]:
                 with self.subTest(case=case, integrator=integrator):
                     reference, out = self.whole_and_resumed(case, integrator, sets + [*QUIET, "--threads", "1"], t_end, t_half)
                     self.assertEqual(read(os.path.join(reference, "probes.csv")), read(os.path.join(out, "probes.csv")))
@@ -335,10 +338,11 @@ class Determinism(RunFolders):
     def test_the_sph_schemes_do_not_depend_on_the_thread_count(self):
         # Their own loops over positions, densities and the implicit stage, threaded or not.
         for integrator, steps in [("kdk", ["dt=auto", "cfl=0.1"]), ("kdk2", []), ("symplectic", []), ("verlet", []),
-                                  ("dual", ["dt=auto", "cfl=1"])]:
-            with self.subTest(integrator=integrator):
+                                  ("dual", ["dt=auto", "cfl=1"]), ("dual", ["dt=auto", "cfl=1", "substeps=3"])]:
+            with self.subTest(integrator=integrator, steps=steps):
                 sets = ["--set", f"integrator={integrator}", *CASES["elastic-gate"]] + [a for s in steps for a in ("--set", s)]
-                one, two = self.path(integrator + "-1"), self.path(integrator + "-2")
+                name = integrator + "-".join([""] + steps[2:])
+                one, two = self.path(name + "-1"), self.path(name + "-2")
                 for out, threads in [(one, "1"), (two, "2")]:
                     r = sphfsi("run", "elastic-gate", *sets, *QUIET, "--threads", threads, "--out", out)
                     self.assertEqual(r.returncode, 0, r.stderr)

@@ -59,7 +59,12 @@ double observed_order(const std::string& spec, double dt, int verlet_steps = 40)
 struct SplitOscillators final : OdeSystem {
   double w_fast = 50.0, w_slow = 1.0, k = 0.5;
   bool declares_fast_components = false;  // else the default: all of y sub-stepped
+  bool declares_kinematics = false;       // which components are positions and velocities
   std::size_t size() const override { return 4; }  // (x_fast, v_fast, x_slow, v_slow)
+  Kinematics kinematics() const override {
+    if (!declares_kinematics) return {};
+    return {{{0, 1}, {2, 3}}, {{1, 2}, {3, 4}}, {}};
+  }
   ComponentRanges fast_components() const override {
     return declares_fast_components ? ComponentRanges{{0, 2}} : all_components();
   }
@@ -87,6 +92,7 @@ std::vector<Real> split_run(double dt, int substeps, double t_end = 1.0, bool de
                             const std::string& spec = "pc", IntegratorStats* stats = nullptr) {
   SplitOscillators ode;
   ode.declares_fast_components = declares_fast_components;
+  ode.declares_kinematics = spec == "kdk2";
   auto integrator = make_integrator({spec, dt, substeps});
   std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
   integrator->initialize(ode, 0.0, y.data());
@@ -589,6 +595,55 @@ TEST_CASE("SPH schemes: saved and restored between steps, they go on to the same
       check_resumes_to_the_same_bits<StiffDamping>(s);
     }
   }
+}
+
+TEST_CASE("multi-rate kdk2: stable beyond the fast limit, second order in the slow step, resumes to the same bits", "[integrator][symplectic]") {
+  const auto exact = split_run(1e-5, 1);
+  // dt = 0.1 is 5 times the fast part's limit (2 / w_fast): single-rate kdk2 blows up ...
+  CHECK(!(distance(split_run(0.1, 1, 1.0, true, "kdk2"), exact) < 1.0));
+  // ... sub-cycled it is stable and second order in the slow step, whether the slow oscillator
+  // drifts once a step (the fast part declared) or in the sub-steps (all of y fast). Catches a
+  // slow kick or drift of the wrong length, a sub-step kicking with a stale fast rate.
+  for (bool declared : {true, false}) {
+    INFO("fast part declared " << declared);
+    CHECK(distance(split_run(0.1, 100, 1.0, declared, "kdk2"), exact) < 1e-2);
+    // The order from slow steps of 0.05 and 0.025 (w_fast dt = 2.5 and 1.25; at 0.1 the error
+    // is not yet dt^2's) with sub-steps of 1e-4, which keep the fast part's own error out of it.
+    const double e1 = distance(split_run(0.05, 500, 1.0, declared, "kdk2"), exact);
+    const double e2 = distance(split_run(0.025, 250, 1.0, declared, "kdk2"), exact);
+    CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.2));
+  }
+  // substeps = 0: as many as the fast part's sub-step limit needs (13 at dt = 0.1).
+  IntegratorStats stats;
+  CHECK(distance(split_run(0.1, 0, 1.0, true, "kdk2", &stats), split_run(0.1, 13, 1.0, true, "kdk2")) == 0.0);
+  CHECK(stats.fast_evaluations == 2 * 13 * stats.steps + 1);  // and the start's
+  CHECK(stats.rhs_evaluations == 2 * stats.steps + 1);
+  // One sub-step (dt = 0.005 is under the sub-step limit 0.008) is kdk2 on f_slow + f_fast, up
+  // to rounding.
+  CHECK(distance(split_run(0.005, 0, 1.0, true, "kdk2"), split_run(0.005, 1, 1.0, true, "kdk2")) < 1e-12);
+  // Resumed from a checkpoint between steps: the same bits, at a fixed step and at the limits.
+  for (double dt : {0.05, 0.0}) {
+    INFO("dt " << dt);
+    SplitOscillators a, b;
+    a.declares_kinematics = a.declares_fast_components = b.declares_kinematics = b.declares_fast_components = true;
+    const IntegratorSettings s{"kdk2", dt, 0};
+    auto first = make_integrator(s);
+    std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
+    first->initialize(a, 0.0, y.data());
+    first->advance_to(0.37);
+    const IntegratorState state = first->save();
+    const IntegratorVectors vectors = first->save_vectors();
+    std::vector<Real> y_resumed = y;
+    first->advance_to(1.0);
+    auto resumed = make_integrator(s);
+    resumed->restore(b, state, vectors, y_resumed.data());
+    resumed->advance_to(1.0);
+    CHECK(y_resumed == y);
+    CHECK(resumed->stats().fast_evaluations == first->stats().fast_evaluations);
+  }
+  // kdk, symplectic and verlet do not sub-cycle.
+  for (const char* spec : {"kdk", "symplectic", "verlet"})
+    CHECK_THROWS_WITH(make_integrator({spec, 0.01, 3}), Catch::Contains("only kdk2 and dual"));
 }
 
 TEST_CASE("SPH schemes: a system without positions is an input error naming the scheme", "[integrator][symplectic]") {
