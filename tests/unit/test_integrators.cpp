@@ -613,6 +613,23 @@ TEST_CASE("multi-rate kdk2: stable beyond the fast limit, second order in the sl
     const double e2 = distance(split_run(0.025, 250, 1.0, declared, "kdk2"), exact);
     CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.2));
   }
+  // A slow force that depends on the fast part's positions (a stiff coupling spring, k = 200):
+  // still second order, where holding the slow force over the sub-steps (not kicking with it
+  // at the step's ends) errs by O(1) at every one of these steps.
+  auto coupled = [](double dt) {
+    SplitOscillators ode;
+    ode.declares_fast_components = ode.declares_kinematics = true;
+    ode.k = 200.0;
+    auto integrator = make_integrator({"kdk2", dt, int(dt / 1e-4 + 0.5)});
+    std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
+    integrator->initialize(ode, 0.0, y.data());
+    integrator->advance_to(1.0);
+    return y;
+  };
+  const auto coupled_exact = coupled(1e-5);  // one sub-step a step (substeps = 0, from the limits)
+  const double c1 = distance(coupled(0.02), coupled_exact), c2 = distance(coupled(0.01), coupled_exact);
+  CHECK(c1 < 1.0);
+  CHECK(std::log2(c1 / c2) == Approx(2.0).margin(0.2));
   // substeps = 0: as many as the fast part's sub-step limit needs (13 at dt = 0.1).
   IntegratorStats stats;
   CHECK(distance(split_run(0.1, 0, 1.0, true, "kdk2", &stats), split_run(0.1, 13, 1.0, true, "kdk2")) == 0.0);
