@@ -561,12 +561,15 @@ TEST_CASE("SPH schemes: ImEx reaches second order (kdk, kdk2, symplectic) and is
 }
 
 namespace {
-/// A run from y = (1, 0) to t = 1, and the same run saved at 0.37 and restored into a fresh
-/// system and integrator: the same bits and steps.
-template <class System> void check_resumes_to_the_same_bits(const IntegratorSettings& s) {
+/// A run from y (by default (1, 0)) to t = 1, and the same run saved at 0.37 and restored into a
+/// fresh system and integrator: the same bits, steps and fast evaluations. `configure` sets
+/// both systems up alike.
+template <class System>
+void check_resumes_to_the_same_bits(const IntegratorSettings& s, std::vector<Real> y = {1.0, 0.0},
+                                    void (*configure)(System&) = nullptr) {
   System ode, other;
+  if (configure) configure(ode), configure(other);
   auto whole = make_integrator(s);
-  std::vector<Real> y = {1.0, 0.0};
   whole->initialize(ode, 0.0, y.data());
   whole->advance_to(0.37);
   const IntegratorState state = whole->save();
@@ -578,6 +581,7 @@ template <class System> void check_resumes_to_the_same_bits(const IntegratorSett
   resumed->advance_to(1.0);
   CHECK(y_resumed == y);
   CHECK(resumed->stats().steps == whole->stats().steps);
+  CHECK(resumed->stats().fast_evaluations == whole->stats().fast_evaluations);
 }
 }  // namespace
 
@@ -641,22 +645,9 @@ TEST_CASE("multi-rate kdk2: stable beyond the fast limit, second order in the sl
   // Resumed from a checkpoint between steps: the same bits, at a fixed step and at the limits.
   for (double dt : {0.05, 0.0}) {
     INFO("dt " << dt);
-    SplitOscillators a, b;
-    a.declares_kinematics = a.declares_fast_components = b.declares_kinematics = b.declares_fast_components = true;
-    const IntegratorSettings s{"kdk2", dt, 0};
-    auto first = make_integrator(s);
-    std::vector<Real> y = {0.0, 0.0, 1.0, 0.0};
-    first->initialize(a, 0.0, y.data());
-    first->advance_to(0.37);
-    const IntegratorState state = first->save();
-    const IntegratorVectors vectors = first->save_vectors();
-    std::vector<Real> y_resumed = y;
-    first->advance_to(1.0);
-    auto resumed = make_integrator(s);
-    resumed->restore(b, state, vectors, y_resumed.data());
-    resumed->advance_to(1.0);
-    CHECK(y_resumed == y);
-    CHECK(resumed->stats().fast_evaluations == first->stats().fast_evaluations);
+    check_resumes_to_the_same_bits<SplitOscillators>({"kdk2", dt, 0}, {0.0, 0.0, 1.0, 0.0}, [](SplitOscillators& o) {
+      o.declares_kinematics = o.declares_fast_components = true;
+    });
   }
   // kdk, symplectic and verlet do not sub-cycle.
   for (const char* spec : {"kdk", "symplectic", "verlet"})
