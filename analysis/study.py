@@ -7,6 +7,8 @@
                          against a tight reference and against the experiment / Table 1
   alpha TARGET           the tip history and results over the alpha ladder (the paper's Fig. 6)
   reference [TARGET...]  the predictor-corrector reference runs at the paper's step
+  front elastic-gate     wall time against tip RMSE over the gate's resolution, the water's and
+                         the time stepping, full 0.4 s, with SPHinXsys' and Antoci's points
 
 TARGET: a case (oscillating-plate, elastic-gate, gate-flow, dam-break) or a hard-case preset
 (`study.py presets` lists them). --size picks the resolution: ci (seconds, the test suite), docs
@@ -32,7 +34,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sphfsi_data import ROOT, read_probes, table1, table2  # noqa: E402
+from sphfsi_data import ROOT, read_probes, read_reference, table1, table2  # noqa: E402
 
 ENERGY_GROWTH = 1.0  # the artificial stress alone raises the plate's energy by up to 44 % (docs/validation.md)
 PAIRED_FRACTION = 0.01  # of the solid particles, with a neighbour closer than half their spacing
@@ -172,8 +174,9 @@ class Members(dict):
         return kept
 
 
-def run_members(a, case, common, members):
-    """members: {name: [key=value, ...]}. Runs those that have not ended. Returns their folders."""
+def run_members(a, case, common, members, threads=1, jobs=None):
+    """members: {name: [key=value, ...]}. Runs those that have not ended, `jobs` (default --jobs)
+    at a time on `threads` threads each. Returns their folders."""
     base = os.path.join(a.out, "members")
     todo = {n: s for n, s in members.items()
             if not (member_status(os.path.join(base, n)) == "completed" or member_status(os.path.join(base, n)).startswith("failed"))}
@@ -186,8 +189,8 @@ def run_members(a, case, common, members):
         sweep_file = os.path.join(a.out, "round.toml")
         with open(sweep_file, "w") as f:
             f.write("\n".join(lines) + "\n")
-        rc = subprocess.run([a.sphfsi, "sweep", sweep_file, "--out", base, "--jobs", str(a.jobs), "--threads", "1",
-                             "--no-plot"]).returncode
+        rc = subprocess.run([a.sphfsi, "sweep", sweep_file, "--out", base, "--jobs", str(jobs or a.jobs),
+                             "--threads", str(threads), "--no-plot"]).returncode
         if rc not in (0, 4):  # 4: some members failed, which a stability study expects
             sys.exit(rc)
     return {n: os.path.join(base, n) for n in members}
@@ -598,6 +601,120 @@ def reference(a):
     print("\n".join(lines))
 
 
+# ---------------------------------------------------------------------------------------------
+# the elastic gate's front: accuracy against wall time
+
+# Gate particles across its 5 mm; the water near the gate and farther (the paper's: 1 and 2 mm);
+# the time stepping: the default multi-rate pc, and the fastest kdk2 and dual settings of
+# docs/integrators.md. The solid is the paper's updated-Lagrangian one (the total-Lagrangian
+# solid is refused with a fluid).
+FRONT_ACROSS = [4, 5, 7, 10]
+FRONT_WATER = {"water2.5mm": ["dx_fluid=0.0025", "dx_fluid_far=0.0025"], "water1-2mm": ["dx_fluid=0.001", "dx_fluid_far=0.002"]}
+FRONT_STEPPING = {"pc": [], "kdk2": ["integrator=kdk2", "dt=auto", "cfl=1.4", "skin=0.25"],
+                  "dual": ["integrator=dual", "dt=auto", "cfl=1.6", "skin=0.25"]}
+# ci: the machinery on the cheapest members for a few steps; docs and paper: the full 0.4 s.
+FRONT_SIZES = {"ci": ([4], ["water2.5mm"], ["pc", "dual"], "0.004"), "docs": (FRONT_ACROSS, list(FRONT_WATER), list(FRONT_STEPPING), "0.4"),
+               "paper": (FRONT_ACROSS, list(FRONT_WATER), list(FRONT_STEPPING), "0.4")}
+
+
+def experiment_rmse(t, u, axis):
+    """RMSE of a tip history against the experiment at its times up to t's end, as the case's
+    tip_ux_rmse / tip_uy_rmse (linear interpolation)."""
+    _, e = read_reference(f"antoci_elastic_gate/exp_antoci2007_{axis}__chrono.csv")
+    e = e[e[:, 0] <= t[-1]]
+    return float(np.sqrt(np.mean((np.interp(e[:, 0], t, u) - e[:, 1]) ** 2)))
+
+
+def pareto(points):
+    """The points (wall, error, ...) no other point beats in both: sorted by wall time."""
+    front, best = [], math.inf
+    for p in sorted(points):
+        if p[1] < best:
+            front.append(p)
+            best = p[1]
+    return front
+
+
+def front(a):
+    if a.target != "elastic-gate":
+        OneLineErrors(prog="sphfsi study").error(f"study front takes the elastic-gate target, not '{a.target}'")
+    across, waters, steppings, t_end = FRONT_SIZES[a.size]
+    common = [f"t_end={t_end}", f"frame_interval={t_end}", "probe_interval=0.001"] + a.set
+    members = Members()
+    for n in across:
+        for w in waters:
+            for st in steppings:
+                members.add(f"across{n}_{w}_{st}", [f"dx_solid={0.005 / n:.9g}", *FRONT_WATER[w], *FRONT_STEPPING[st]],
+                            across=n, water=w, stepping=st)
+    # One member at a time on the machine's cores, so that wall times compare with SPHinXsys'.
+    folders = run_members(a, "elastic-gate", common, members, threads=a.jobs, jobs=1)
+    rows = []
+    for name, folder in folders.items():
+        verdict, reason, _ = judge(folder)
+        res = (read_record(folder).get("results") or {}) if os.path.exists(os.path.join(folder, "run.json")) else {}
+        rows.append({"member": name, **members.varies[name], "verdict": verdict, "reason": reason,
+                     "wall_s": statistics(folder)["wall_s"], "tip_ux_rmse_m": res.get("tip_ux_rmse"),
+                     "tip_uy_rmse_m": res.get("tip_uy_rmse"), "penetrations_max": res.get("penetrations_max"),
+                     "command": "sphfsi run elastic-gate " + " ".join(f"--set {s}" for s in members[name])})
+    write_csv(os.path.join(a.out, "front.csv"), rows)
+    # Offered only where stable with no fluid particle inside the gate at any probe time.
+    sound = [r for r in rows if r["verdict"] == "stable" and r["penetrations_max"] == 0 and r["tip_ux_rmse_m"] is not None]
+    _, sx = read_reference("sphinxsys_elastic_gate/sphinxsys_front_point.csv")
+    sx_wall, sx_rmse = sx[0, :2], {"x": sx[0, 2], "y": sx[0, 3]}
+    antoci = {}
+    for axis in ("x", "y"):
+        _, c = read_reference(f"antoci_elastic_gate/sph_antoci2007_{axis}__chrono.csv")
+        antoci[axis] = experiment_rmse(c[:, 0], c[:, 1], axis)
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharex=True)
+    for ax, axis in zip(axes, ("x", "y")):
+        key = f"tip_u{axis}_rmse_m"
+        for r in rows:
+            if r[key] is None:
+                continue
+            ok = r in sound
+            ax.plot(r["wall_s"], 1e3 * r[key], "o" if ok else "x", color=f"C{steppings.index(r['stepping'])}",
+                    alpha=1.0 if ok else 0.5)
+            ax.annotate(f"{r['across']}, {r['water'][5:]}", (r["wall_s"], 1e3 * r[key]), fontsize=6)
+        pts = pareto([(r["wall_s"], r[key]) for r in sound])
+        if pts:
+            ax.step([p[0] for p in pts], [1e3 * p[1] for p in pts], where="post", color="k", lw=0.8, label="front (sound members)")
+        ax.errorbar([sx_wall.mean()], [1e3 * sx_rmse[axis]], xerr=[[sx_wall.mean() - sx_wall[0]], [sx_wall[1] - sx_wall.mean()]],
+                    fmt="s", color="k", mfc="none", label="SPHinXsys (its own set-up, 2 threads)")
+        ax.axhline(1e3 * antoci[axis], color="grey", ls=":", label="Antoci et al. 2007 SPH")
+        for st in steppings:
+            ax.plot([], [], "o", color=f"C{steppings.index(st)}", label=st)
+        ax.set_xscale("log")
+        ax.set_xlabel(f"wall time [s], {a.jobs} threads")
+        ax.set_ylabel(f"tip u_{axis} RMSE against the experiment [mm]")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"elastic gate ({a.size}, t_end = {t_end} s): labels are gate particles across, water spacing; x: "
+                 "unstable or penetrated", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "front.png"), dpi=120)
+    lines = [f"# The elastic gate's front, size {a.size}", "", f"Settings of every member: {' '.join(common)}; "
+             f"{a.jobs} threads, one member at a time.", "",
+             "| member | verdict | wall [s] | tip u_x RMSE [mm] | tip u_y RMSE [mm] | penetrations |", "|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: r["wall_s"] or math.inf):
+        mm = lambda v: "-" if v is None else f"{1e3 * v:.2f}"  # noqa: E731
+        wall = "-" if r["wall_s"] is None else f"{r['wall_s']:.1f}"
+        lines.append(f"| {r['member']} | {r['verdict']} {r['reason']} | {wall} | {mm(r['tip_ux_rmse_m'])} | "
+                     f"{mm(r['tip_uy_rmse_m'])} | {r['penetrations_max']} |")
+    lines += ["", f"SPHinXsys: {sx_wall[0]:.1f}-{sx_wall[1]:.1f} s, {1e3 * sx_rmse['x']:.2f} / {1e3 * sx_rmse['y']:.2f} mm; "
+              f"Antoci et al. 2007 SPH: {1e3 * antoci['x']:.2f} / {1e3 * antoci['y']:.2f} mm.", ""]
+    if sound:
+        accurate = min(sound, key=lambda r: math.hypot(r["tip_ux_rmse_m"], r["tip_uy_rmse_m"]))
+        beating = [r for r in sound if r["tip_ux_rmse_m"] <= sx_rmse["x"] and r["tip_uy_rmse_m"] <= sx_rmse["y"]]
+        fast = min(beating or sound, key=lambda r: r["wall_s"])
+        lines += [f"- accurate: `{accurate['command']}` ({accurate['wall_s']:.1f} s)",
+                  f"- fast{' at SPHinXsys error or better' if beating else ' (none is as accurate as SPHinXsys)'}: "
+                  f"`{fast['command']}` ({fast['wall_s']:.1f} s)"]
+    with open(os.path.join(a.out, "front.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
 class OneLineErrors(argparse.ArgumentParser):
     def error(self, message):  # bad input: one line, exit 2, like the rest of sphfsi
         print(f"sphfsi study: error: {message} (see sphfsi study --help)", file=sys.stderr)
@@ -606,7 +723,7 @@ class OneLineErrors(argparse.ArgumentParser):
 
 def main():
     ap = OneLineErrors(prog="sphfsi study", description=__doc__.split("\n")[0])
-    ap.add_argument("kind", choices=["stability", "work-precision", "alpha", "reference", "presets"])
+    ap.add_argument("kind", choices=["stability", "work-precision", "alpha", "reference", "front", "presets"])
     ap.add_argument("target", nargs="?", default="")
     ap.add_argument("--size", choices=["ci", "docs", "paper"], default="docs")
     ap.add_argument("--out", default="")
@@ -633,7 +750,7 @@ def main():
         ap.error(f"unknown target '{a.target}' (one of: {', '.join(TARGETS)})")
     a.out = a.out or os.path.join("runs", "study", f"{a.kind}-{a.target or 'all'}-{a.size}")
     os.makedirs(a.out, exist_ok=True)
-    {"stability": stability, "work-precision": work_precision, "alpha": alpha, "reference": reference}[a.kind](a)
+    {"stability": stability, "work-precision": work_precision, "alpha": alpha, "reference": reference, "front": front}[a.kind](a)
 
 
 if __name__ == "__main__":

@@ -133,6 +133,30 @@ class Study(unittest.TestCase):
         # An adaptive DP5 run reports how its steps were limited.
         self.assertGreater(int(table["dp5_rtol1e-5"]["stability_limited_steps"]), 0)
 
+    def test_the_gate_front(self):
+        # The cheapest members for a few steps: each gets its wall time, its tip RMSE against the
+        # experiment and its penetrations read back, and the table marks SPHinXsys' point and
+        # Antoci's SPH (computed from its curve: about 4.0 / 1.7 mm) and offers its settings.
+        out = os.path.join(self.out, "front")
+        study("front", "elastic-gate", "--size", "ci", "--out", out)
+        self.outputs(out, "front")
+        table = {r["member"]: r for r in rows(os.path.join(out, "front.csv"))}
+        self.assertEqual(sorted(table), ["across4_water2.5mm_dual", "across4_water2.5mm_pc"])
+        for r in table.values():
+            self.assertEqual(r["verdict"], "stable")
+            self.assertGreater(float(r["wall_s"]), 0.0)
+            self.assertGreater(float(r["tip_ux_rmse_m"]), 0.0)
+            self.assertEqual(float(r["penetrations_max"]), 0.0)
+        self.assertIn("--set integrator=dual --set dt=auto", table["across4_water2.5mm_dual"]["command"])
+        with open(os.path.join(out, "front.md")) as f:
+            text = f.read()
+        self.assertRegex(text, r"SPHinXsys: 9\.7-10\.7 s, 3\.94 / 2\.08 mm; Antoci et al\. 2007 SPH: 4\.0\d / 1\.\d\d mm")
+        self.assertIn("- fast", text)
+        r = subprocess.run([SPHFSI, "study", "front", "oscillating-plate", "--size", "ci", "--out", os.path.join(self.out, "f2")],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("study front takes the elastic-gate target", r.stderr)
+
     def test_unknown_target(self):
         r = subprocess.run([SPHFSI, "study", "stability", "no-such-case"], capture_output=True, text=True)
         self.assertEqual(r.returncode, 2)
