@@ -57,8 +57,10 @@ namespace sphfsi {
 /// largest whole number of them, at least one.
 ///
 /// Multi-rate kdk2 and dual (substeps != 1, a system with a fast part): the fast part (a
-/// solid's own waves) is sub-cycled inside each step, as multiple time stepping (r-RESPA) does
-/// for molecular dynamics and SPHinXsys for its solids. The slow rate f_s kicks every velocity
+/// solid's own waves) is sub-cycled inside each step as multiple time stepping (r-RESPA) does
+/// for molecular dynamics, the slow rate as impulses (SPHinXsys holds the fluid's force on its
+/// solid over the sub-steps instead, which errs where that force depends on the solid's
+/// positions: docs/integrators.md). The slow rate f_s kicks every velocity
 /// by dt/2 at both ends of the step; in between the slow part's other components drift with
 /// f_s at the half-kicked velocities, and the fast part takes m kdk2 sub-steps of h = dt/m with
 /// its own rate f_f plus that slow drift rate (the coupling's density rate on a solid):
