@@ -696,8 +696,9 @@ def front(a):
     lines = [f"# The elastic gate's front, size {a.size}", "", f"Settings of every member: {' '.join(common)}; "
              f"{a.jobs} threads, one member at a time.", "",
              "| member | verdict | wall [s] | tip u_x RMSE [mm] | tip u_y RMSE [mm] | penetrations |", "|---|---|---|---|---|---|"]
+    def mm(v):
+        return "-" if v is None else f"{1e3 * v:.2f}"
     for r in sorted(rows, key=lambda r: r["wall_s"] or math.inf):
-        mm = lambda v: "-" if v is None else f"{1e3 * v:.2f}"  # noqa: E731
         wall = "-" if r["wall_s"] is None else f"{r['wall_s']:.1f}"
         lines.append(f"| {r['member']} | {r['verdict']} {r['reason']} | {wall} | {mm(r['tip_ux_rmse_m'])} | "
                      f"{mm(r['tip_uy_rmse_m'])} | {r['penetrations_max']} |")

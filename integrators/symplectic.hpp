@@ -117,7 +117,7 @@ class SymplecticScheme final : public Integrator {
   /// Multi-rate: the slow rate (f_s, or its f_E) at (t, y) into slow_; the fast one into fast_.
   void evaluate_slow(double t, const Real* y);
   void evaluate_fast(double t, const Real* y);
-  /// rate_ += f_I kept from the last implicit stage (ImEx).
+  /// rate_ (multi-rate: slow_) += f_I kept from the last implicit stage (ImEx).
   void add_implicit_rate();
   /// f(kq, kv) for every position component kq and the component kv of its velocity.
   template <class F> void for_each_position(F f) const;
