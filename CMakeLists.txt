@@ -92,6 +92,7 @@ add_library(sphfsi_lib STATIC
   cases/oscillating_plate.cpp
   cases/plate_under_load.cpp
   cases/elastic_gate.cpp
+  app/run_settings.cpp
   app/runner.cpp
   app/sweep.cpp
   app/runner_2d.cpp

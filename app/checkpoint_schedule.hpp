@@ -4,17 +4,17 @@
 // and when interrupted; the last checkpoint_keep files are kept.
 #include <chrono>
 
+#include "app/run_settings.hpp"
 #include "src/io/checkpoint.hpp"
-#include "src/scene/parameters.hpp"
 
 namespace sphfsi {
 
 class CheckpointSchedule {
  public:
-  CheckpointSchedule(const Parameters& p, const Checkpoint* resumed)
-      : interval_(p.get_real_or_auto("checkpoint_interval").value_or(10.0 * p.get_real("frame_interval"))),
-        seconds_(60.0 * p.get_real("checkpoint_minutes")),
-        keep_(int(p.get_integer("checkpoint_keep"))),
+  CheckpointSchedule(const RunSettings& run, const Checkpoint* resumed)
+      : interval_(run.checkpoint_interval.value_or(10.0 * run.frame_interval)),
+        seconds_(60.0 * run.checkpoint_minutes),
+        keep_(run.checkpoint_keep),
         sequence_(resumed ? resumed->sequence : 0),
         last_t_(resumed ? resumed->record.at("time_s").get<double>() : 0.0) {}
 

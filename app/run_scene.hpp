@@ -35,6 +35,7 @@ template <int D> int run_scene(const RunSetup& setup) {
   const auto wall_start = clock::now();
   const auto wall_seconds = [&] { return std::chrono::duration<double>(clock::now() - wall_start).count(); };
   const Parameters& p = setup.parameters;
+  const auto run = read_settings<RunSettings>(p);
   const RunOptions& o = setup.options;
   if (o.threads > 0) omp_set_num_threads(o.threads);
   check_run_size(p);
@@ -43,7 +44,7 @@ template <int D> int run_scene(const RunSetup& setup) {
     if constexpr (D == 2) return setup.info->build_2d(p);
     else return setup.info->build_3d(p);
   }();
-  add_user_probes(scene, p.get_text("probes"));
+  add_user_probes(scene, run.probes);
   check_inside_domain(scene);
   // The step policy may set the scene's dt_b (barrier_dt = stable); the scene is fixed after it.
   const IntegratorSettings settings = resolve_time_stepping(p, scene);
@@ -99,9 +100,9 @@ template <int D> int run_scene(const RunSetup& setup) {
     }
   };
 
-  const double t_end = p.get_real("t_end");
-  OutputSchedule schedule(p.get_real("frame_interval"), p.get_real("probe_interval"), t_end);
-  CheckpointSchedule checkpoints(p, resumed);
+  const double t_end = run.t_end;
+  OutputSchedule schedule(run.frame_interval, run.probe_interval, t_end);
+  CheckpointSchedule checkpoints(run, resumed);
   auto write_checkpoint_now = [&](double t_now) {
     Checkpoint c;
     c.record = {{"case", scene.case_name}, {"parameters", p.to_json()}, {"time_s", t_now},

@@ -45,7 +45,7 @@ void prepare_output(const std::string& dir, bool overwrite) {
 }
 
 int dispatch(const RunSetup& setup) {
-  const long dim = setup.parameters.get_integer("dim");
+  const long dim = read_settings<RunSettings>(setup.parameters).dim;
   if (dim == 2) return run_scene<2>(setup);
   if (dim == 3) {
     if (!setup.info->build_3d) throw InputError("case '" + setup.info->name + "' runs in 2D only (dim = 2)");
@@ -85,7 +85,7 @@ int resume_command(const RunOptions& o) {
                        "separation_distance may change");
     setup.parameters = changed;
   }
-  const double t_saved = saved.at("time_s").get<double>(), t_end = setup.parameters.get_real("t_end");
+  const double t_saved = saved.at("time_s").get<double>(), t_end = read_settings<RunSettings>(setup.parameters).t_end;
   if (t_end < t_saved * (1.0 - 1e-12))
     throw InputError("--resume: t_end = " + std::to_string(t_end) + " s is before the checkpoint at " + std::to_string(t_saved) + " s");
   std::string status;
@@ -105,15 +105,15 @@ int resume_command(const RunOptions& o) {
 }  // namespace
 
 void check_run_size(const Parameters& p) {
-  const double t_end = p.get_real("t_end");
+  const auto run = read_settings<RunSettings>(p);
   auto refuse = [](const std::string& key, double value, const char* what) {
     std::ostringstream msg;
     msg << key << " = " << value << " s gives more than " << what << " up to t_end";
     throw InputError(msg.str());
   };
-  for (const char* interval : {"frame_interval", "probe_interval"})
-    if (t_end / p.get_real(interval) > 1e7) refuse(interval, p.get_real(interval), "1e7 output times");
-  if (const auto dt = p.get_real_or_auto("dt"); dt && t_end / *dt > 1e11) refuse("dt", *dt, "1e11 steps");
+  for (const auto& [name, interval] : {std::pair{"frame_interval", run.frame_interval}, {"probe_interval", run.probe_interval}})
+    if (run.t_end / interval > 1e7) refuse(name, interval, "1e7 output times");
+  if (const auto dt = read_settings<TimeSteppingSettings>(p).dt; dt && run.t_end / *dt > 1e11) refuse("dt", *dt, "1e11 steps");
 }
 namespace {
 volatile std::sig_atomic_t received_signal = 0;

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "cases/registry.hpp"
+#include "app/run_settings.hpp"
 #include "src/io/checkpoint.hpp"
 
 namespace sphfsi {

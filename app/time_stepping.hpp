@@ -10,8 +10,9 @@
 #include "integrators/arkode_mri.hpp"
 #include "integrators/integrator.hpp"
 #include "integrators/symplectic.hpp"
+#include "app/run_settings.hpp"
+#include "cases/common.hpp"
 #include "rhs/barrier_force.hpp"
-#include "src/scene/parameters.hpp"
 #include "src/scene/scene.hpp"
 
 namespace sphfsi {
@@ -31,13 +32,14 @@ inline std::string seconds(double s) {
 /// times the barrier's one-step gain, so that one explicit step cannot reverse an approaching
 /// pair. Throws InputError (exit 2) for a combination that cannot run stably.
 template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, Scene<D>& scene) {
+  const auto stepping = read_settings<TimeSteppingSettings>(p);
   IntegratorSettings settings;
-  settings.spec = p.get_text("integrator");
-  settings.fixed_step = p.get_real_or_auto("dt").value_or(0.0);
-  settings.rtol = p.get_real("rtol");
-  settings.atol = p.get_real("atol");
-  settings.verlet_steps = int(p.get_integer("verlet_steps"));
-  settings.advection_cfl = p.get_real("advection_cfl");
+  settings.spec = stepping.integrator;
+  settings.fixed_step = stepping.dt.value_or(0.0);
+  settings.rtol = stepping.rtol;
+  settings.atol = stepping.atol;
+  settings.verlet_steps = stepping.verlet_steps;
+  settings.advection_cfl = stepping.advection_cfl;
   const bool pc = settings.spec == "pc", mri = detail::starts_with(settings.spec, "mri:");
   // The SPH codes' schemes (symplectic.hpp) take the barrier as pc does.
   const bool sph_scheme = SymplecticScheme::kind_named(settings.spec).has_value();
@@ -47,7 +49,7 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
   // substeps = 0: as many as the solid's limit needs for the pc, which for a single-rate scheme
   // is one. kdk2 and dual sub-cycle the solid only when asked for a number of sub-steps: at the
   // paper's set-up their multi-rate form was no faster and less accurate (docs/integrators.md).
-  const long substeps = p.get_integer("substeps");
+  const long substeps = stepping.substeps;
   const bool sph_sub_cycles = (settings.spec == "kdk2" || settings.spec == "dual") && substeps > 1;
   const bool multirate = (fluid_and_solid && ((pc && substeps != 1) || sph_sub_cycles)) || mri;
   if (mri && !fluid_and_solid) throw InputError("the mri integrators need a scene with fluid and solid");
@@ -64,8 +66,8 @@ template <int D> IntegratorSettings resolve_time_stepping(const Parameters& p, S
     // The first step: the fixed one, or the CFL step at rest of the waves it is limited by
     // (the fluid's when the gate is sub-cycled).
     const Real c = multirate && !mri ? scene.fluid.sound_speed : std::max(scene.fluid.sound_speed, scene.solid.wave_speed());
-    const Real step = settings.fixed_step > 0.0 ? settings.fixed_step
-                                                : p.get_real("cfl") * p.get_real("h_factor") * scene.spacing / c;
+    const auto sph = read_settings<SphSettings>(p);
+    const Real step = settings.fixed_step > 0.0 ? settings.fixed_step : sph.cfl * sph.h_factor * scene.spacing / c;
     const Real gain = std::max(1.0, barrier_gain(scene));
     if (o.barrier_dt_from_run) o.barrier_dt = step * gain;
     // The pc takes the barrier implicitly at the scene's dt_b; at the stable rule's dt_b the

@@ -8,96 +8,86 @@
 
 namespace sphfsi {
 
-void declare_common_parameters(Parameters& p) {
+void SphSettings::bind(ParameterBinding& b) {
   using C = Parameters::Check;
-  p.integer("dim", 2, "spatial dimension (2 or 3)");
-  p.real("dx", 0.002, "m", "particle spacing", C::positive);
-  p.real_or_auto("dt", std::nullopt, "s", "time step: a number for fixed steps, auto for the CFL limit (pc, kdk, kdk2, symplectic, verlet, dual) or adaptive steps (erk, ark)");
-  p.real("t_end", 0.2, "s", "simulated end time", C::positive);
-  p.real("frame_interval", 0.01, "s", "time between frames in frames.h5", C::positive);
-  p.real("probe_interval", 0.001, "s", "time between rows of probes.csv", C::positive);
-  p.text("probes", "",
-         "probes of your own, after the case's: items separated by ';', each [NAME=]KIND(ARGS): pressure(x, y[, z], "
-         "size_x, size_y[, size_z]) a sensor's pressure [Pa], level(x) the water level [m], velocity(x, y[, z]) [m/s]");
-  p.real_or_auto("checkpoint_interval", std::nullopt, "s", "simulated time between checkpoints (auto: 10 frame intervals; 0: only at the end)", C::non_negative);
-  p.real("checkpoint_minutes", 10.0, "min", "wall-clock time between checkpoints (0: none by the clock)", C::non_negative);
-  p.integer("checkpoint_keep", 3, "checkpoints kept in DIR/checkpoints (the newest)");
-  p.text("integrator", "pc", "pc, kdk (leapfrog kick-drift-kick, one evaluation), kdk2 (leapfrog, velocities kicked, the rest drifted; two evaluations), symplectic (DualSPHysics' symplectic position Verlet), verlet (DualSPHysics' Verlet), dual (SPHinXsys' dual-criteria time stepping: kdk2 acoustic steps, the pair configuration held over each advection step), erk:TABLE_NAME (an ARKode explicit Butcher table), ark:PAIR (ARKode ARKStep ImEx, e.g. ark:ark324: the barrier force implicit) or mri:COUPLING (ARKode MRIStep, fluid slow, solid fast)");
-  p.integer("verlet_steps", 40, "verlet integrator: one forward-Euler step every this many steps", C::positive);
-  p.real("advection_cfl", 0.25, "", "dual integrator: advection step advection_cfl h / max(|v|max, v_ref, nu / h), the pair configuration held over it", C::positive);
-  p.integer("substeps", 1, "multi-rate solid sub-steps: pc, per fluid step dt (1: single-rate); kdk2 and dual, per step when 2 or more; mri, per stage interval; 0: as many as the solid's limit at substep_cfl needs (pc; one for the single-rate integrators)", C::non_negative);
-  p.real("rtol", 1e-4, "", "relative tolerance of adaptive ERK runs", C::positive);
-  p.real("atol", 1e-4, "", "absolute tolerance of adaptive ERK runs, in units of each field's scale (dx, sqrt(g H), rho0)", C::positive);
-  p.real("cfl", 0.2, "", "C_cfl of the step limit dt <= C_cfl h / (c0 + |v|max)", C::positive);
-  p.real("substep_cfl", 0.35, "", "C_cfl of the multi-rate solid sub-steps when substeps=0 (the paper's dt = 3e-6 s is 0.35 for its gate)", C::positive);
-  p.real("alpha", 0.1, "", "Monaghan artificial viscosity coefficient (Eq. 22); 0 switches it off", C::non_negative);
-  p.real_or_auto("wall_alpha", std::nullopt, "", "artificial viscosity coefficient of fluid-wall pairs; auto: alpha (the paper's); 0: the fluid slips along the walls as far as this term goes", C::non_negative);
-  p.real("rho0", 1000.0, "kg/m^3", "fluid rest density", C::positive);
-  p.real("beta", 2e6, "Pa", "fluid compressibility modulus, c0^2 = beta / rho0 (Eq. 20)", C::positive);
-  p.real_or_auto("c0", std::nullopt, "m/s", "fluid sound speed; overrides beta when set");
-  p.real("mu", 1e-3, "Pa s", "fluid dynamic viscosity (Eq. 19); 0 switches laminar viscosity off", C::non_negative);
-  p.real("gravity", standard_gravity, "m/s^2", "gravitational acceleration (downwards; negative: a body force upwards)");
-  p.text("kernel", "cubic", "smoothing kernel", {"cubic", "wendland"});
-  p.real("h_factor", 1.3, "", "smoothing length h = h_factor dx", C::positive);
-  p.text("density", "continuity", "density by continuity (Eq. 18) or summation (Eq. 17)", {"continuity", "summation"});
-  p.real("xsph_epsilon", 0.5, "", "XSPH coefficient (Eq. 41); 0 switches XSPH off", C::non_negative);
-  p.real("free_surface_threshold", 0.93, "", "fluid with rho < threshold rho0 gets P = 0", C::unit_interval);
-  p.real("skin", 0.1, "", "Verlet skin of the neighbour list, as a fraction of the support 2h", C::non_negative);
-  p.text("initial_pressure", "hydrostatic", "initial fluid pressure", {"hydrostatic", "zero"});
+  b.real(dx, "dx", "m", "particle spacing", C::positive);
+  b.real(cfl, "cfl", "", "C_cfl of the step limit dt <= C_cfl h / (c0 + |v|max)", C::positive);
+  b.real(substep_cfl, "substep_cfl", "", "C_cfl of the multi-rate solid sub-steps when substeps=0 (the paper's dt = 3e-6 s is 0.35 for its gate)", C::positive);
+  b.real(alpha, "alpha", "", "Monaghan artificial viscosity coefficient (Eq. 22); 0 switches it off", C::non_negative);
+  b.real_or_auto(wall_alpha, "wall_alpha", "", "artificial viscosity coefficient of fluid-wall pairs; auto: alpha (the paper's); 0: the fluid slips along the walls as far as this term goes", C::non_negative);
+  b.real(gravity, "gravity", "m/s^2", "gravitational acceleration (downwards; negative: a body force upwards)");
+  b.choice(kernel, "kernel", "smoothing kernel", {{"cubic", KernelKind::cubic_spline}, {"wendland", KernelKind::wendland_c2}});
+  b.real(h_factor, "h_factor", "", "smoothing length h = h_factor dx", C::positive);
+  b.choice(density, "density", "density by continuity (Eq. 18) or summation (Eq. 17)",
+           {{"continuity", Density::continuity}, {"summation", Density::summation}});
+  b.real(xsph_epsilon, "xsph_epsilon", "", "XSPH coefficient (Eq. 41); 0 switches XSPH off", C::non_negative);
+  b.real(skin, "skin", "", "Verlet skin of the neighbour list, as a fraction of the support 2h", C::non_negative);
 }
 
-template <int D> void setup_sph(Scene<D>& s, const Parameters& p) {
-  const Real dx = p.get_real("dx");
-  s.spacing = dx;
-  s.options.kernel = p.get_text("kernel") == "wendland" ? KernelKind::wendland_c2 : KernelKind::cubic_spline;
-  s.options.smoothing_length = p.get_real("h_factor") * dx;
-  s.options.alpha = p.get_real("alpha");
-  const auto wall_alpha = p.get_real_or_auto("wall_alpha");
-  s.options.wall_alpha = wall_alpha ? *wall_alpha : s.options.alpha;
-  s.options.xsph_epsilon = p.get_real("xsph_epsilon");
-  s.options.free_surface_threshold = p.get_real("free_surface_threshold");
-  s.options.neighbor_skin = p.get_real("skin") * 2.0 * s.options.smoothing_length;
-  s.options.cfl = p.get_real("cfl");
-  s.options.substep_cfl = p.get_real("substep_cfl");
+void FluidSettings::bind(ParameterBinding& b) {
+  using C = Parameters::Check;
+  b.real(rho0, "rho0", "kg/m^3", "fluid rest density", C::positive);
+  b.real(beta, "beta", "Pa", "fluid compressibility modulus, c0^2 = beta / rho0 (Eq. 20)", C::positive);
+  b.real_or_auto(c0, "c0", "m/s", "fluid sound speed; overrides beta when set");
+  b.real(mu, "mu", "Pa s", "fluid dynamic viscosity (Eq. 19); 0 switches laminar viscosity off", C::non_negative);
+  b.real(free_surface_threshold, "free_surface_threshold", "", "fluid with rho < threshold rho0 gets P = 0", C::unit_interval);
+  b.choice(initial_pressure, "initial_pressure", "initial fluid pressure",
+           {{"hydrostatic", InitialPressure::hydrostatic}, {"zero", InitialPressure::zero}});
+}
+
+void declare_common_parameters(Parameters& p) {
+  declare_settings<SphSettings>(p);
+  declare_settings<FluidSettings>(p);
+}
+
+template <int D> void setup_sph(Scene<D>& s, const SphSettings& sph) {
+  s.spacing = sph.dx;
+  s.options.kernel = sph.kernel;
+  s.options.smoothing_length = sph.h_factor * sph.dx;
+  s.options.alpha = sph.alpha;
+  s.options.wall_alpha = sph.wall_alpha ? *sph.wall_alpha : s.options.alpha;
+  s.options.xsph_epsilon = sph.xsph_epsilon;
+  s.options.neighbor_skin = sph.skin * 2.0 * s.options.smoothing_length;
+  s.options.cfl = sph.cfl;
+  s.options.substep_cfl = sph.substep_cfl;
   s.gravity = Vec<D>::Zero();
-  s.gravity[up_axis<D>] = -p.get_real("gravity");
-  s.terms.insert(p.get_text("density") == "summation" ? Term::density_summation : Term::continuity);
+  s.gravity[up_axis<D>] = -sph.gravity;
+  s.terms.insert(sph.density == SphSettings::Density::summation ? Term::density_summation : Term::continuity);
   if (s.options.alpha > 0.0 || s.options.wall_alpha > 0.0) s.terms.insert(Term::artificial_viscosity);
   if (s.options.xsph_epsilon > 0.0) s.terms.insert(Term::xsph);
-  if (p.get_real("gravity") != 0.0) s.terms.insert(Term::gravity);
+  if (sph.gravity != 0.0) s.terms.insert(Term::gravity);
 }
 
-template <int D> void setup_fluid(Scene<D>& s, const Parameters& p, Real depth) {
-  setup_sph(s, p);
-  const Real rho0 = p.get_real("rho0");
-  s.fluid.rest_density = rho0;
-  const auto c0 = p.get_real_or_auto("c0");
-  s.fluid.sound_speed = c0 ? *c0 : std::sqrt(p.get_real("beta") / rho0);
-  s.fluid.dynamic_viscosity = p.get_real("mu");
-  s.velocity_scale = std::sqrt(std::max(p.get_real("gravity"), 1e-3) * depth);
+template <int D> void setup_fluid(Scene<D>& s, const SphSettings& sph, const FluidSettings& fluid, Real depth) {
+  setup_sph(s, sph);
+  s.options.free_surface_threshold = fluid.free_surface_threshold;
+  s.fluid.rest_density = fluid.rho0;
+  s.fluid.sound_speed = fluid.c0 ? *fluid.c0 : std::sqrt(fluid.beta / fluid.rho0);
+  s.fluid.dynamic_viscosity = fluid.mu;
+  s.velocity_scale = std::sqrt(std::max(sph.gravity, 1e-3) * depth);
   s.terms.insert({Term::pressure_force, Term::free_surface, Term::dummy_walls});
   if (s.fluid.dynamic_viscosity > 0.0) s.terms.insert(Term::laminar_viscosity);
 }
 
 template <int D>
-Real initial_density(const Scene<D>& s, const Parameters& p, const Vec<D>& x, Real surface) {
+Real initial_density(const Scene<D>& s, const FluidSettings& fluid, const Vec<D>& x, Real surface) {
   const Real rho0 = s.fluid.rest_density;
-  if (p.get_text("initial_pressure") == "zero") return rho0;
-  const Real pressure = rho0 * p.get_real("gravity") * std::max(0.0, surface - x[up_axis<D>]);
+  if (fluid.initial_pressure == FluidSettings::InitialPressure::zero) return rho0;
+  const Real pressure = rho0 * -s.gravity[up_axis<D>] * std::max(0.0, surface - x[up_axis<D>]);
   return rho0 + pressure / sq(s.fluid.sound_speed);  // Eq. 20 inverted
 }
 
 template <int D>
-Real add_water_in_tank(Scene<D>& s, const Parameters& p, const Vec<D>& water_lo, const Vec<D>& water_hi,
-                       const Vec<D>& lo, const Vec<D>& hi, Real domain_top) {
-  const Real dx = p.get_real("dx");
+Real add_water_in_tank(Scene<D>& s, const SphSettings& sph, const FluidSettings& fluid, const Vec<D>& water_lo,
+                       const Vec<D>& water_hi, const Vec<D>& lo, const Vec<D>& hi, Real domain_top) {
+  const Real dx = sph.dx;
   const Real surface = std::floor(water_hi[up_axis<D>] / dx + 1e-6) * dx + 0.5 * dx;
   const Real m = s.fluid.rest_density * std::pow(dx, D);
   s.n_moving = add_block<D>(s.particles, water_lo, water_hi, dx, m,
-                            [&](const Vec<D>& x) { return initial_density(s, p, x, surface); }, Kind::fluid, 0);
+                            [&](const Vec<D>& x) { return initial_density(s, fluid, x, surface); }, Kind::fluid, 0);
   s.solid_begin = s.clamp_begin = s.n_moving;  // no solid
-  add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(p), m, s.fluid.rest_density, 1);
-  const Real margin = (wall_layers(p) + 1) * dx;
+  add_box_walls<D>(s.particles, lo, hi, dx, wall_layers(sph), m, s.fluid.rest_density, 1);
+  const Real margin = (wall_layers(sph) + 1) * dx;
   s.domain_min = lo - Vec<D>::Constant(margin);
   s.domain_max = hi + Vec<D>::Constant(margin);
   s.domain_max[up_axis<D>] = domain_top;
@@ -257,11 +247,11 @@ template <int D> void add_stability_probes(Scene<D>& s) {
 }
 
 #define SPHFSI_INSTANTIATE(D)                                                                   \
-  template void setup_sph<D>(Scene<D>&, const Parameters&);                                    \
-  template void setup_fluid<D>(Scene<D>&, const Parameters&, Real);                            \
-  template Real initial_density<D>(const Scene<D>&, const Parameters&, const Vec<D>&, Real);   \
-  template Real add_water_in_tank<D>(Scene<D>&, const Parameters&, const Vec<D>&, const Vec<D>&, \
-                                     const Vec<D>&, const Vec<D>&, Real);                       \
+  template void setup_sph<D>(Scene<D>&, const SphSettings&);                                   \
+  template void setup_fluid<D>(Scene<D>&, const SphSettings&, const FluidSettings&, Real);     \
+  template Real initial_density<D>(const Scene<D>&, const FluidSettings&, const Vec<D>&, Real);  \
+  template Real add_water_in_tank<D>(Scene<D>&, const SphSettings&, const FluidSettings&, const Vec<D>&, \
+                                     const Vec<D>&, const Vec<D>&, const Vec<D>&, Real);          \
   template Real max_fluid_coordinate<D>(const ProbeContext<D>&, int);                          \
   template Real fluid_volume<D>(const ProbeContext<D>&);                                       \
   template std::function<Real(const ProbeContext<D>&)> water_level_probe<D>(Real, Real);      \

@@ -29,24 +29,33 @@ Real gauge_depth(const ProbeContext<2>& c, Real x) {
   return v / gauge_half_width;
 }
 
-/// Whether the parameters are the set-up the VOF reference solved (METHOD 6.1 and the defaults).
-bool vof_setup(const Parameters& p) {
-  for (const auto& [name, value] : {std::pair{"water_length", 0.1}, {"water_depth", 0.14}, {"gate_thickness", 0.005},
-                                    {"gate_gap", 0.03}, {"gate_top", 0.2}, {"floor_length", 0.7}, {"gravity", 9.81}})
-    if (std::abs(p.get_real(name) - value) > 1e-12) return false;
-  return true;
+struct GateFlowSettings {
+  Real water_length = 0.1, water_depth = 0.14, gate_thickness = 0.005, gate_gap = 0.03, gate_top = 0.2;
+  Real floor_length = 0.7, wall_height = 0.2, level_probe_x = 0.05;
+  void bind(ParameterBinding& b) {
+    using C = Parameters::Check;
+    b.real(water_length, "water_length", "m", "water column from the left wall to the gate's upstream face", C::positive);
+    b.real(water_depth, "water_depth", "m", "initial water depth", C::positive);
+    b.real(gate_thickness, "gate_thickness", "m", "thickness of the rigid gate", C::positive);
+    b.real(gate_gap, "gate_gap", "m", "height of the gate's lower edge above the floor", C::positive);
+    b.real(gate_top, "gate_top", "m", "height of the gate's upper edge", C::positive);
+    b.real(floor_length, "floor_length", "m", "length of the floor (a wall closes it at its end)", C::positive);
+    b.real(wall_height, "wall_height", "m", "height of the end walls", C::positive);
+    b.real(level_probe_x, "level_probe_x", "m", "where the water level is probed", C::positive);
+  }
+};
+
+/// Whether the set-up is the one the VOF reference solved: METHOD 6.1's, the case's defaults.
+bool vof_setup(const GateFlowSettings& g, Real gravity) {
+  const GateFlowSettings vof;
+  const auto same = [](Real a, Real b) { return std::abs(a - b) <= 1e-12; };
+  return same(g.water_length, vof.water_length) && same(g.water_depth, vof.water_depth) &&
+         same(g.gate_thickness, vof.gate_thickness) && same(g.gate_gap, vof.gate_gap) && same(g.gate_top, vof.gate_top) &&
+         same(g.floor_length, vof.floor_length) && same(gravity, 9.81);
 }
 
 void declare(Parameters& p) {
-  using C = Parameters::Check;
-  p.real("water_length", 0.1, "m", "water column from the left wall to the gate's upstream face", C::positive);
-  p.real("water_depth", 0.14, "m", "initial water depth", C::positive);
-  p.real("gate_thickness", 0.005, "m", "thickness of the rigid gate", C::positive);
-  p.real("gate_gap", 0.03, "m", "height of the gate's lower edge above the floor", C::positive);
-  p.real("gate_top", 0.2, "m", "height of the gate's upper edge", C::positive);
-  p.real("floor_length", 0.7, "m", "length of the floor (a wall closes it at its end)", C::positive);
-  p.real("wall_height", 0.2, "m", "height of the end walls", C::positive);
-  p.real("level_probe_x", 0.05, "m", "where the water level is probed", C::positive);
+  declare_settings<GateFlowSettings>(p);
   p.set_default("dt", "2e-5");
   p.set_default("t_end", "0.2");
   p.set_default("frame_interval", "0.01");
@@ -57,14 +66,17 @@ Scene<2> build(const Parameters& p) {
   Scene<2> s;
   s.case_name = "gate-flow";
   s.bodies = {"water", "tank", "gate"};
-  const Real dx = p.get_real("dx"), x_gate = p.get_real("water_length"), depth = p.get_real("water_depth");
-  const Real thickness = p.get_real("gate_thickness"), gap = p.get_real("gate_gap"), top = p.get_real("gate_top");
-  const Real floor_length = p.get_real("floor_length"), wall = p.get_real("wall_height");
+  const auto sph = read_settings<SphSettings>(p);
+  const auto fluid = read_settings<FluidSettings>(p);
+  const auto gf = read_settings<GateFlowSettings>(p);
+  const Real dx = sph.dx, x_gate = gf.water_length, depth = gf.water_depth;
+  const Real thickness = gf.gate_thickness, gap = gf.gate_gap, top = gf.gate_top;
+  const Real floor_length = gf.floor_length, wall = gf.wall_height;
   if (top <= depth) throw InputError("gate_top must be above water_depth (the gate reaches above the water)");
   if (gap >= depth) throw InputError("gate_gap must be below water_depth");
   if (x_gate + thickness >= floor_length) throw InputError("the floor must continue past the gate");
-  setup_fluid(s, p, depth);
-  const Real m = add_water_in_tank<2>(s, p, {dx, dx}, {x_gate - dx, depth}, {0.0, 0.0}, {floor_length, std::max(wall, top)},
+  setup_fluid(s, sph, fluid, depth);
+  const Real m = add_water_in_tank<2>(s, sph, fluid, {dx, dx}, {x_gate - dx, depth}, {0.0, 0.0}, {floor_length, std::max(wall, top)},
                                      std::max(wall, top) + 2.0 * depth);
   // The rigid gate: dummy particles, each evolving its own density (it is thin, every particle
   // is near water on one side or the other).
@@ -72,7 +84,7 @@ Scene<2> build(const Parameters& p) {
                                   [&](const Vec<2>&) { return s.fluid.rest_density; }, Kind::wall, 2);
   if (gate == 0) throw InputError("the gate is thinner than one particle spacing");
 
-  const Real x_level = p.get_real("level_probe_x"), x_gap = x_gate + 0.5 * thickness;
+  const Real x_level = gf.level_probe_x, x_gap = x_gate + 0.5 * thickness;
   s.probes.push_back({"water_level_m", water_level_probe<2>(x_level, dx)});
   s.probes.push_back({"discharge_m2ps", discharge_probe<2>(x_gap, dx)});
   s.probes.push_back({"surge_front_m", [](const ProbeContext<2>& c) { return max_fluid_coordinate(c, 0); }});
@@ -98,7 +110,9 @@ Scene<2> build(const Parameters& p) {
 nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
   const auto q = probes.column("discharge_m2ps"), h = probes.column("water_level_m");
   const auto volume = probes.column("water_volume_m2"), front = probes.column("surge_front_m");
-  const Real a = p.get_real("gate_gap"), g = p.get_real("gravity");
+  const auto gf = read_settings<GateFlowSettings>(p);
+  const auto sph = read_settings<SphSettings>(p);
+  const Real a = gf.gate_gap, g = sph.gravity;
   double q_sum = 0.0, cd_sum = 0.0;
   int n = 0;
   for (std::size_t k = 0; k < q.size(); ++k) {
@@ -119,7 +133,7 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
     r["discharge_mean_m2ps"] = q_sum / n;
     r["discharge_coefficient"] = cd_sum / n;
   }
-  if (!vof_setup(p)) {
+  if (!vof_setup(gf, g)) {
     r["vof_reference"] = "not this set-up";
     return r;
   }
@@ -134,7 +148,7 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
       r["vof_" + key + "_rmse_m"] = m.rmse;
       r["vof_" + key + "_difference_end_m"] = m.last;
     };
-    compare("surge_front", front, 3, 0.5 * p.get_real("dx"));
+    compare("surge_front", front, 3, 0.5 * sph.dx);
     for (std::size_t g = 0; g < 2; ++g)
       compare(gauges[g].name, probes.column(std::string(gauges[g].name) + "_depth_m"), 1 + g, 0.0);
   } catch (const std::exception& e) {

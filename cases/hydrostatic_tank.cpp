@@ -5,10 +5,17 @@
 namespace sphfsi {
 namespace {
 
+struct TankSettings {
+  Real tank_width = 0.1, water_depth = 0.1;
+  void bind(ParameterBinding& b) {
+    using C = Parameters::Check;
+    b.real(tank_width, "tank_width", "m", "inner width of the tank (each horizontal direction)", C::positive);
+    b.real(water_depth, "water_depth", "m", "depth of the water", C::positive);
+  }
+};
+
 void declare(Parameters& p) {
-  using C = Parameters::Check;
-  p.real("tank_width", 0.1, "m", "inner width of the tank (each horizontal direction)", C::positive);
-  p.real("water_depth", 0.1, "m", "depth of the water", C::positive);
+  declare_settings<TankSettings>(p);
   p.set_default("dx", "0.004");
   p.set_default("t_end", "0.5");
   p.set_default("frame_interval", "0.05");
@@ -20,8 +27,11 @@ template <int D> Scene<D> build(const Parameters& p) {
   Scene<D> s;
   s.case_name = "hydrostatic-tank";
   s.bodies = {"water", "tank"};
-  const Real dx = p.get_real("dx"), width = p.get_real("tank_width"), depth = p.get_real("water_depth");
-  setup_fluid(s, p, depth);
+  const auto sph = read_settings<SphSettings>(p);
+  const auto fluid = read_settings<FluidSettings>(p);
+  const auto tank = read_settings<TankSettings>(p);
+  const Real dx = sph.dx, width = tank.tank_width, depth = tank.water_depth;
+  setup_fluid(s, sph, fluid, depth);
   Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Constant(width);
   hi[up_axis<D>] = depth + 3.0 * dx;  // walls reach just above the water: no cost where no water is
   Vec<D> water_lo = Vec<D>::Constant(dx), water_hi = Vec<D>::Constant(width - dx);
@@ -29,7 +39,7 @@ template <int D> Scene<D> build(const Parameters& p) {
   // The water's depth H: its volume over the floor area, which reaches half a spacing in from
   // each wall line (the wall layer stands for the half spacing in front of it).
   const Real floor_area = std::pow(width - dx, D - 1);
-  add_water_in_tank<D>(s, p, water_lo, water_hi, lo, hi, 3.0 * depth);
+  add_water_in_tank<D>(s, sph, fluid, water_lo, water_hi, lo, hi, 3.0 * depth);
 
   // Bottom pressure, measured two ways over the middle half of the tank (each horizontal axis):
   // - bottom_pressure_Pa: a least-squares line p(height) through the fluid particles there,
@@ -89,7 +99,7 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
   const double ref = probes.column("hydrostatic_pressure_Pa").back();
   const double bottom = late_mean("bottom_pressure_Pa"), wall = late_mean("wall_pressure_Pa");
   const double gradient = late_mean("pressure_gradient_Pa_per_m");
-  const double rho_g = p.get_real("rho0") * p.get_real("gravity");
+  const double rho_g = read_settings<FluidSettings>(p).rho0 * read_settings<SphSettings>(p).gravity;
   return {{"bottom_pressure_Pa", bottom},
           {"hydrostatic_pressure_Pa", ref},
           {"bottom_pressure_relative_error", (bottom - ref) / ref},

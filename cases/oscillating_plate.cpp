@@ -4,26 +4,35 @@
 
 #include "cases/plate.hpp"
 #include "cases/registry.hpp"
+#include "cases/solid_common.hpp"
 
 namespace sphfsi {
 namespace {
 
+struct ReleaseSettings {
+  Real v0L = 0.01, kL = 1.875;
+  void bind(ParameterBinding& b) {
+    using C = Parameters::Check;
+    b.real(v0L, "v0L", "", "tip speed over c0 of the initial velocity (Eq. 45)", C::non_negative);
+    b.real(kL, "kL", "", "k L of the first bending mode (Eq. 46)", C::positive);
+  }
+};
+
 void declare(Parameters& p) {
-  using C = Parameters::Check;
   declare_plate_parameters(p);
-  p.real("v0L", 0.01, "", "tip speed over c0 of the initial velocity (Eq. 45)", C::non_negative);
-  p.real("kL", 1.875, "", "k L of the first bending mode (Eq. 46)", C::positive);
+  declare_settings<ReleaseSettings>(p);
 }
 
 Scene<2> build(const Parameters& p) {
   Scene<2> s = build_plate(p, "oscillating-plate");
   // Eq. 45-46: v_y = c0 v0L f(x) / f(L), x from the clamped end.
-  const Real L = p.get_real("plate_length"), kL = p.get_real("kL"), k = kL / L;
+  const auto release = read_settings<ReleaseSettings>(p);
+  const Real L = read_settings<PlateSettings>(p).plate_length, kL = release.kL, k = kL / L;
   auto f = [&](Real x) {
     return (std::cos(kL) + std::cosh(kL)) * (std::cosh(k * x) - std::cos(k * x)) +
            (std::sin(kL) - std::sinh(kL)) * (std::sinh(k * x) - std::sin(k * x));
   };
-  const Real c0 = s.solid.sound_speed(), v0L = p.get_real("v0L");
+  const Real c0 = s.solid.sound_speed(), v0L = release.v0L;
   for (Index i = 0; i < s.clamp_begin; ++i) s.particles.velocity[i][1] = c0 * v0L * f(s.particles.position[i][0]) / f(L);
   s.velocity_scale = std::max(v0L, 1e-3) * c0;
   return s;
@@ -33,8 +42,8 @@ Scene<2> build(const Parameters& p) {
 /// the zero crossings (half periods).
 nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
   const auto uy = probes.column("tip_uy");
-  const Real L = p.get_real("plate_length");
-  const Real c0 = std::sqrt(p.get_real("bulk_modulus") / p.get_real("rho_solid"));
+  const Real L = read_settings<PlateSettings>(p).plate_length;
+  const Real c0 = solid_material(read_settings<SolidSettings>(p)).sound_speed();
   nlohmann::json r;
   for (std::size_t k = 1; k + 1 < uy.size(); ++k)
     if (std::abs(uy[k]) >= std::abs(uy[k - 1]) && std::abs(uy[k]) > std::abs(uy[k + 1])) {

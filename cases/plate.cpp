@@ -7,12 +7,16 @@
 
 namespace sphfsi {
 
-void declare_plate_parameters(Parameters& p) {
+void PlateSettings::bind(ParameterBinding& b) {
   using C = Parameters::Check;
+  b.real(plate_length, "plate_length", "m", "free length L of the plate", C::positive);
+  b.real(plate_thickness, "plate_thickness", "m", "thickness H of the plate", C::positive);
+  b.real(clamp_length, "clamp_length", "m", "length of the held insert behind the clamped end", C::non_negative);
+}
+
+void declare_plate_parameters(Parameters& p) {
   declare_solid_parameters(p, 1000.0, 3.25e6, 7.15e5);  // Gray's plate: E = 2.0 MPa, nu = 0.3975
-  p.real("plate_length", 0.2, "m", "free length L of the plate", C::positive);
-  p.real("plate_thickness", 0.02, "m", "thickness H of the plate", C::positive);
-  p.real("clamp_length", 0.08, "m", "length of the held insert behind the clamped end", C::non_negative);
+  declare_settings<PlateSettings>(p);
   p.set_default("dx", std::to_string(0.02 / 15));  // 15 particles across H
   p.set_default("gravity", "0");
   p.set_default("alpha", "1");
@@ -26,13 +30,15 @@ Scene<2> build_plate(const Parameters& p, const std::string& case_name) {
   Scene<2> s;
   s.case_name = case_name;
   s.bodies = {"plate", "clamp"};
-  const Real dx = p.get_real("dx"), L = p.get_real("plate_length"), H = p.get_real("plate_thickness");
-  const long nx = std::lround(L / dx), ny = std::lround(H / dx), nc = std::lround(p.get_real("clamp_length") / dx);
+  const auto sph = read_settings<SphSettings>(p);
+  const auto plate = read_settings<PlateSettings>(p);
+  const Real dx = sph.dx, L = plate.plate_length, H = plate.plate_thickness;
+  const long nx = std::lround(L / dx), ny = std::lround(H / dx), nc = std::lround(plate.clamp_length / dx);
   if (ny < 2) throw InputError("dx = " + std::to_string(dx) + ": the plate needs at least 2 particles across its thickness");
   if (nc == 0) throw InputError("clamp_length: the plate needs a clamp (a held insert of at least one spacing)");
   check_block_size(double(nx + nc) * double(ny), dx);
-  setup_sph(s, p);
-  setup_solid(s, p);
+  setup_sph(s, sph);
+  setup_solid(s, read_settings<SolidSettings>(p));
   s.solid_begin = 0;
   const Real rho = s.solid.rest_density, m = rho * dx * dx;
   auto add_columns = [&](long first, long last, std::uint16_t body) {

@@ -4,12 +4,17 @@
 #include <nlohmann/json.hpp>
 
 #include "src/io/probes_csv.hpp"
-#include "src/scene/parameters.hpp"
 #include "src/scene/scene.hpp"
+#include "src/scene/settings.hpp"
 
 namespace sphfsi {
 
-/// Plate geometry, material (Gray's plate) and the settings a plate run needs.
+struct PlateSettings {
+  Real plate_length = 0.2, plate_thickness = 0.02, clamp_length = 0.08;
+  void bind(ParameterBinding& b);
+};
+
+/// Plate geometry (PlateSettings), material (Gray's plate) and the settings a plate run needs.
 void declare_plate_parameters(Parameters& p);
 
 /// The plate at rest: free part [0, L] x [-H/2, H/2], clamped insert [-clamp_length, 0) x the same

@@ -11,15 +11,20 @@
 namespace sphfsi {
 namespace {
 
+struct LoadSettings {
+  Real load = 100.0;
+  void bind(ParameterBinding& b) { b.real(load, "load", "N/kg", "uniform body force on the plate, upwards"); }
+};
+
 void declare(Parameters& p) {
   declare_plate_parameters(p);
-  p.real("load", 100.0, "N/kg", "uniform body force on the plate, upwards");
+  declare_settings<LoadSettings>(p);
   p.set_default("t_end", "0.5");
 }
 
 Scene<2> build(const Parameters& p) {
   Scene<2> s = build_plate(p, "plate-under-load");
-  s.gravity = Vec<2>(0.0, p.get_real("load"));
+  s.gravity = Vec<2>(0.0, read_settings<LoadSettings>(p).load);
   if (s.gravity.norm() > 0.0) s.terms.insert(Term::gravity);
   return s;
 }
@@ -52,7 +57,7 @@ nlohmann::json results(const ProbeTable& probes, const Parameters& p) {
     }
   if (period > 0.0) r["period_s"] = period;
   char name[96];
-  std::snprintf(name, sizeof name, "plate_under_load/fem_tip_load%g.csv", p.get_real("load"));
+  std::snprintf(name, sizeof name, "plate_under_load/fem_tip_load%g.csv", read_settings<LoadSettings>(p).load);
   try {
     const auto fem = read_reference(name);  // columns t_s, tip_uy_m
     double peak = -1e300;

@@ -1,7 +1,5 @@
 #include "cases/registry.hpp"
 
-#include "cases/common.hpp"
-
 namespace sphfsi {
 
 CaseInfo hydrostatic_tank_case();
@@ -24,13 +22,6 @@ const CaseInfo& find_case(const std::string& name) {
   std::string known;
   for (const auto& c : all_cases()) known += (known.empty() ? "" : ", ") + c.name;
   throw InputError("unknown case '" + name + "' (built-in cases: " + known + ")");
-}
-
-Parameters case_parameters(const CaseInfo& info) {
-  Parameters p;
-  declare_common_parameters(p);
-  info.declare(p);
-  return p;
 }
 
 }  // namespace sphfsi

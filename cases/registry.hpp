@@ -1,6 +1,7 @@
 #pragma once
 // The built-in cases (scenes). Each case declares its parameters, builds its scene in 2D (and
-// 3D where it supports it) and computes its headline results from the probe history.
+// 3D where it supports it) and computes its headline results from the probe history. All the
+// parameters of a run of a case: case_parameters (app/run_settings.hpp).
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -24,7 +25,5 @@ struct CaseInfo {
 const std::vector<CaseInfo>& all_cases();
 /// Throws InputError naming the known cases.
 const CaseInfo& find_case(const std::string& name);
-/// The common parameters, then the case's own.
-Parameters case_parameters(const CaseInfo& info);
 
 }  // namespace sphfsi

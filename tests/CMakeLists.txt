@@ -10,6 +10,7 @@ add_executable(sphfsi_tests
   unit/test_solid.cpp
   unit/test_fsi.cpp
   unit/test_time_stepping.cpp
+  unit/test_settings.cpp
   validation/test_fluid_cases.cpp
   validation/test_solid_cases.cpp
   validation/test_every_case_runs.cpp

@@ -1,6 +1,7 @@
 #pragma once
 // A case's parameters: typed, with defaults, units and checks. Case files and --set key=value
 // fill them; unknown keys, wrong types and impossible values are InputErrors naming the key.
+// Declared and read through the settings structs of each module (src/scene/settings.hpp).
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -47,6 +48,13 @@ class Parameters {
   /// Sets every key of a record written by to_json() (a resumed run's parameters).
   void set_from_json(const nlohmann::json& values, const std::string& source);
 
+  const std::vector<Entry>& entries() const { return entries_; }
+  nlohmann::json to_json() const;
+  std::string value_string(const Entry& e) const;
+
+ private:
+  // Values are read into typed settings structs (src/scene/settings.hpp), not looked up by name.
+  friend class ParameterBinding;
   double get_real(const std::string& name) const;
   std::optional<double> get_real_or_auto(const std::string& name) const;
   long get_integer(const std::string& name) const;
@@ -55,11 +63,6 @@ class Parameters {
   /// A real_or_auto parameter's word ("auto" or one of its words), or "" when it is a number.
   const std::string& get_word(const std::string& name) const { return entry(name).text; }
 
-  const std::vector<Entry>& entries() const { return entries_; }
-  nlohmann::json to_json() const;
-  std::string value_string(const Entry& e) const;
-
- private:
   Entry& declare(Entry e);
   const Entry& entry(const std::string& name) const;
   std::vector<Entry> entries_;

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "cases/registry.hpp"
+#include "cases/common.hpp"
 #include "app/runner.hpp"
 #include "src/io/case_file.hpp"
 #include "src/scene/geometry.hpp"
@@ -33,8 +33,9 @@ void build_if_small(const CaseInfo& info, const Parameters& p) {
     if (e.name.starts_with("dx") && e.text != "auto" && e.number < 0.004) return;
   max_block_particles() = 2e4;
   check_run_size(p);
-  if (p.get_integer("dim") == 2) check_inside_domain(info.build_2d(p));
-  else if (p.get_integer("dim") == 3 && info.build_3d && p.get_real("dx") >= 0.02) check_inside_domain(info.build_3d(p));
+  const long dim = read_settings<RunSettings>(p).dim;
+  if (dim == 2) check_inside_domain(info.build_2d(p));
+  else if (dim == 3 && info.build_3d && read_settings<SphSettings>(p).dx >= 0.02) check_inside_domain(info.build_3d(p));
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "cases/common.hpp"
-#include "cases/registry.hpp"
+#include "app/run_settings.hpp"
 #include "rhs/barrier_force.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/scene/geometry.hpp"

@@ -5,7 +5,7 @@
 #include <atomic>
 #include <random>
 
-#include "cases/registry.hpp"
+#include "app/run_settings.hpp"
 #include "rhs/pair_loop.hpp"
 #include "rhs/sph_rhs.hpp"
 #include "src/scene/geometry.hpp"
