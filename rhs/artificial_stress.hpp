@@ -2,6 +2,8 @@
 // Artificial stress against the tensile instability (Gray, Monaghan & Swift 2001), METHOD.md
 // Eq. 29-36.
 #include <Eigen/Eigenvalues>
+#include <memory>
+#include <vector>
 
 #include "rhs/pair_geometry.hpp"
 
@@ -30,15 +32,26 @@ template <int D> Mat<D> artificial_stress_tensor(const Mat<D>& sigma, Real rho, 
 }
 
 /// The artificial stress force:  dv_i/dt += sum_j m_j (R_i + R_j) f_ij^n . gradW_ij,
-/// f_ij = W(r_ij) / W(l0), l0 the initial particle spacing, n = 4.
+/// f_ij = W(r_ij) / W(l0), l0 the initial particle spacing, n = 4. R_i of each particle of the
+/// pass is computed once per evaluation, before the sweeps (initialize), and kept here.
 template <int D> struct ArtificialStress {
   Real inv_W_l0;  // 1 / W(l0)
   Real exponent;  // n
+  Real fraction;  // e of R_kk = -e sigma_kk / rho^2
+  std::shared_ptr<std::vector<Mat<D>>> stored;  // R_i of every particle (zero outside the pass)
+  const Mat<D>* R;
 
-  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>& f, PairFlux<D>& flux) const {
+  ArtificialStress(Real inv_W_l0_, Real n, Real e, Index particles)
+      : inv_W_l0(inv_W_l0_), exponent(n), fraction(e),
+        stored(std::make_shared<std::vector<Mat<D>>>(std::size_t(particles), Mat<D>::Zero())), R(stored->data()) {}
+
+  void initialize(Index i, const ParticleFields<D>& f) const {
+    (*stored)[std::size_t(i)] = artificial_stress_tensor<D>(f.deviatoric[i] - f.p[i] * Mat<D>::Identity(), f.rho[i], fraction);
+  }
+  void pair_flux(Index i, Index j, const PairGeom<D>& g, const ParticleFields<D>&, PairFlux<D>& flux) const {
     const Real fij = g.W_ij * inv_W_l0;
     const Real fn = exponent == 4.0 ? sq(sq(fij)) : std::pow(fij, exponent);
-    flux.force.noalias() += fn * (f.artificial_stress[i] + f.artificial_stress[j]) * g.gradW_ij;
+    flux.force.noalias() += fn * (R[i] + R[j]) * g.gradW_ij;
   }
 };
 

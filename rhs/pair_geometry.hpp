@@ -23,7 +23,6 @@ template <int D> struct ParticleFields {
   // Solids (zero elsewhere):
   const Mat<D>* deviatoric;         // S [Pa]
   const Mat<D>* stress_over_rho2;   // sigma / rho^2 = (S - P I) / rho^2
-  const Mat<D>* artificial_stress;  // R (Eq. 29-36), already divided by rho^2
   const Vec<D>* normal;             // interface normal into the fluid; zero off the interface
   const Mat<D>* kernel_correction;  // C_i of kernel_correction.hpp (the option's runs only)
 };

@@ -6,6 +6,9 @@
 //   void interact(Index i, Index j, const PairGeom<D>&, const ParticleFields<D>&, RateAccumulator<D>&) const
 // and optionally
 //   void finish(Index i, const ParticleFields<D>&, RateAccumulator<D>&) const
+//   void initialize(Index i, const ParticleFields<D>&) const
+// (initialize: per particle of the pass, before every evaluation's sweeps, e.g. a per-particle
+// factor the term keeps for its pair rates; initialize_terms).
 // Rates are gathered onto i only (no writes to j, no atomics), so results do not depend on the
 // thread count. A pass's required terms are fixed at compile time; its optional ones
 // (OptionalTerm) are switched on or off once, when the pass is built.
@@ -96,6 +99,25 @@ inline constexpr bool has_interact =
     requires(const Term& t, const PairGeom<D>& g, const ParticleFields<D>& f, RateAccumulator<D>& a) {
       t.interact(0, 0, g, f, a);
     };
+
+/// Whether a term computes per-particle values before the sweeps (initialize).
+template <int D, class Term>
+inline constexpr bool has_initialize = requires(const Term& t, const ParticleFields<D>& f) { t.initialize(0, f); };
+
+/// The terms' initialize for particles [begin, end). Called by every thread of a parallel
+/// region, which share the particles (an orphaned worksharing loop, no barrier at its end).
+template <int D, class... Terms>
+void initialize_terms(Index begin, Index end, const ParticleFields<D>& f, const Terms&... terms) {
+  if constexpr ((has_initialize<D, Terms> || ...)) {
+#pragma omp for schedule(static) nowait
+    for (Index i = begin; i < end; ++i) {
+      auto initialize = [&](const auto& term) {
+        if constexpr (has_initialize<D, std::decay_t<decltype(term)>>) term.initialize(i, f);
+      };
+      (initialize(terms), ...);
+    }
+  }
+}
 
 /// Where the neighbours of a list [first, last) sorted by index reach `index`. Scanned back from
 /// the end, for the few at the tail (a fluid particle's walls and solid): two bisections per
@@ -328,6 +350,9 @@ template <int D> struct PairPass {
   bool checks_options = false;
   virtual ~PairPass() = default;
   virtual void run(const NeighborList<D>& neighbors, const ParticleFields<D>& f) const = 0;
+  /// Its terms' initialize for its particles in [begin, end), inside the caller's parallel
+  /// region (initialize_terms).
+  virtual void initialize(const ParticleFields<D>& /*f*/, Index /*begin*/, Index /*end*/) const {}
   /// Holds the pass's pair geometry at f's positions for the runs after it, until release()
   /// (OdeSystem::hold_configuration). A pass whose pairs never change may ignore it.
   virtual void hold(const NeighborList<D>& /*neighbors*/, const ParticleFields<D>& /*f*/) {}
@@ -350,6 +375,9 @@ struct TermsPass final : PairPass<D> {
     std::apply([&](const auto&... t) {
       gather_pairs_from<D>(held.held() ? &held : nullptr, begin, end, this->neighbors, neighbors, kernel, f, store, t...);
     }, terms);
+  }
+  void initialize(const ParticleFields<D>& f, Index from, Index to) const override {
+    std::apply([&](const auto&... t) { initialize_terms<D>(std::max(begin, from), std::min(end, to), f, t...); }, terms);
   }
   void hold(const NeighborList<D>& neighbors, const ParticleFields<D>& f) override {
     held.hold(begin, end, neighbors, kernel, f, [&](Index i) { return listed_in(i, this->neighbors, neighbors); });
@@ -401,6 +429,11 @@ template <auto name, class Term> struct OptionalTerm : KindsActedOn<Term> {
     requires requires(const Term& t, const ParticleFields<D>& f, RateAccumulator<D>& a) { t.finish(0, f, a); }
   void finish(Index i, const ParticleFields<D>& f, RateAccumulator<D>& acc) const {
     if (term) term->finish(i, f, acc);
+  }
+  template <int D>
+    requires has_initialize<D, Term>
+  void initialize(Index i, const ParticleFields<D>& f) const {
+    if (term) term->initialize(i, f);
   }
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <initializer_list>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -113,10 +114,7 @@ template <int D> class SphRhs final : public OdeSystem {
   /// Whether a pass checks its optional terms pair by pair: the scene's are not one of
   /// compiled_term_sets.
   bool checks_options() const {
-    bool any = solid_internal_pass_ && solid_internal_pass_->checks_options;
-    any = any || (solid_coupling_pass_ && solid_coupling_pass_->checks_options);
-    for (const auto& pass : passes_) any = any || pass->checks_options;
-    return any;
+    return std::any_of(plan_.begin(), plan_.end(), [](const Sweep& s) { return s.pass->checks_options; });
   }
 
   void initial_state(Real* y) const {
@@ -172,9 +170,7 @@ template <int D> class SphRhs final : public OdeSystem {
 
   void rhs(Real, const Real* y, Real* ydot) override {
     const auto start = begin_evaluation(y, ydot);
-    for (const auto& pass : passes_) pass->run(neighbors_, fields_);
-    if (solid_internal_pass_) solid_internal_pass_->run(neighbors_, fields_);
-    if (solid_coupling_pass_) solid_coupling_pass_->run(neighbors_, fields_);
+    run_plan({Part::slow, Part::fast});
     end_evaluation(ydot, start);
   }
 
@@ -182,10 +178,12 @@ template <int D> class SphRhs final : public OdeSystem {
   /// sums), the slow part everything else (the fluid, the walls, the solid's coupling to the
   /// fluid, gravity). rhs = rhs_slow + rhs_fast up to rounding, where rhs_fast writes the
   /// solid's rates alone (fast_components(); the others are zero).
-  bool has_fast_part() const override { return bool(solid_internal_pass_) && scene_.has_fluid(); }
+  bool has_fast_part() const override {
+    return scene_.has_fluid() && std::any_of(plan_.begin(), plan_.end(), [](const Sweep& s) { return s.part == Part::fast; });
+  }
   void rhs_fast(Real, const Real* y, Real* ydot) override {
     const auto start = begin_evaluation(y, ydot, true);
-    solid_internal_pass_->run(neighbors_, fields_);
+    run_plan({Part::fast});
     end_evaluation(ydot, start, layout_.solid_begin);
   }
   /// The solid's positions, velocities, densities and stresses.
@@ -198,13 +196,7 @@ template <int D> class SphRhs final : public OdeSystem {
   }
   void rhs_slow(Real, const Real* y, Real* ydot) override {
     const auto start = begin_evaluation(y, ydot);
-    const Index F = layout_.solid_begin, M = layout_.n_moving;
-    for (const auto& pass : passes_) pass->run(neighbors_, fields_);
-    std::fill(target_.drdt + D * F, target_.drdt + D * M, 0.0);
-    std::fill(target_.dvdt + D * F, target_.dvdt + D * M, 0.0);
-    std::fill(target_.drhodt + F, target_.drhodt + M, 0.0);
-    std::fill(target_.dSdt, ydot + size(), 0.0);
-    if (solid_coupling_pass_) solid_coupling_pass_->run(neighbors_, fields_);
+    run_plan({Part::slow});
     end_evaluation(ydot, start);
   }
   /// The moving particles' positions and velocities, and every particle's density.
@@ -351,6 +343,22 @@ template <int D> class SphRhs final : public OdeSystem {
   std::size_t neighbor_pairs() const { return neighbors_.total_pairs(); }
 
  private:
+  /// f's evaluation plan (plan_, built by build_passes): its sweeps in the order they run, each
+  /// writing the rates of its particles [begin, end). The fast part of a multi-rate step runs the
+  /// fast sweeps, the slow part the slow ones; an `add` sweep adds to the rates a `store` sweep of
+  /// its particles stored before it in the same evaluation, or to zero where none ran. Before the
+  /// sweeps, every evaluation unpacks y's fields, updates the neighbour list, the kernel correction
+  /// and the interface normals (begin_evaluation).
+  enum class Part { slow, fast };
+  enum class Writes { store, add };
+  struct Sweep {
+    std::unique_ptr<PairPass<D>> pass;
+    Index begin, end;
+    Part part;
+    Writes writes;
+    bool held;  // takes the pairs hold_configuration() holds; false: follows the positions
+  };
+
   /// What every evaluation does first: the fields of y, the neighbour list, the normals. The
   /// fast part reads the solid's fields alone and needs no normals. (The list is checked against
   /// the positions it was built at, so one rebuilt with stale fluid positions during the fast
@@ -416,11 +424,37 @@ template <int D> class SphRhs final : public OdeSystem {
   Real kinematic_viscosity() const {
     return scene_.has_fluid() ? scene_.fluid.dynamic_viscosity / scene_.fluid.rest_density : 0.0;
   }
-  /// f(pass) for every pass a held configuration holds: the fluid's, the walls' and the solid's
-  /// coupling to the fluid.
+  /// f(pass) for every sweep a held configuration holds (Sweep::held).
   template <class F> void for_each_sweep(F f) {
-    for (const auto& pass : passes_) f(*pass);
-    if (solid_coupling_pass_) f(*solid_coupling_pass_);
+    for (const Sweep& s : plan_)
+      if (s.held) f(*s.pass);
+  }
+
+  /// Runs the plan's sweeps of `parts`, in the plan's order. An `add` sweep with no `store`
+  /// sweep of its particles before it among them starts from zero rates.
+  void run_plan(std::initializer_list<Part> parts) {
+    auto runs = [&](const Sweep& s) { return std::find(parts.begin(), parts.end(), s.part) != parts.end(); };
+    for (auto s = plan_.begin(); s != plan_.end(); ++s) {
+      if (!runs(*s)) continue;
+      const bool stored = std::any_of(plan_.begin(), s, [&](const Sweep& e) {
+        return runs(e) && e.writes == Writes::store && e.begin == s->begin && e.end == s->end;
+      });
+      if (s->writes == Writes::add && !stored) zero_rates(s->begin, s->end);
+      s->pass->run(neighbors_, fields_);
+    }
+  }
+  /// Zero rates for particles [begin, end) (positions and velocities of the moving ones, densities,
+  /// the solid's stresses).
+  void zero_rates(Index begin, Index end) {
+    const Index F = layout_.solid_begin, M = layout_.n_moving;
+    const Index moving_end = std::min(end, M), solid_begin = std::max(begin, F);
+    if (moving_end > begin) {
+      std::fill(target_.drdt + D * begin, target_.drdt + D * moving_end, 0.0);
+      std::fill(target_.dvdt + D * begin, target_.dvdt + D * moving_end, 0.0);
+    }
+    std::fill(target_.drhodt + begin, target_.drhodt + end, 0.0);
+    if (moving_end > solid_begin)
+      std::fill(target_.dSdt + sym_components<D> * (solid_begin - F), target_.dSdt + sym_components<D> * (moving_end - F), 0.0);
   }
 
   /// The scene's term `name` as an optional term of a pass: held when the scene has it.
@@ -445,14 +479,17 @@ template <int D> class SphRhs final : public OdeSystem {
     const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
     // The fluid's pairs with each other evaluated once for both particles (half the work;
     // docs/performance.md, "Symmetric sweeps"), those with walls and solid from the fluid's side.
-    if (s.has_fluid()) passes_.push_back(make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
+    if (s.has_fluid()) plan_.push_back({make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when<Term::continuity>(Continuity<D>{}),
         when<Term::laminar_viscosity>(LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
         when<Term::artificial_viscosity>(ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c, s.options.wall_alpha}),
         when<Term::xsph>(Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
         when<Term::barrier_force>(BarrierOnFluid<D>{inv_barrier_dt}),
-        when<Term::gravity>(Gravity<D>{s.gravity})));
+        when<Term::gravity>(Gravity<D>{s.gravity})), 0, F, Part::slow, Writes::store, true});
+    // The walls' density rates (dummy_walls.hpp) from every neighbour.
+    if (N > M) plan_.push_back({make_pass<D>(M, N, kernel, StoreDensityRate<D>{&target_}, std::tuple<Continuity<D>>{}),
+                                M, N, Part::slow, Writes::store, true});
     if (M > F) {
       // The solid in two sweeps: its own stress waves from its solid neighbours (the fast part
       // of a multi-rate step), then the coupling to the fluid (slow). Fluid and solid see each
@@ -466,10 +503,11 @@ template <int D> class SphRhs final : public OdeSystem {
       if (corrected && !s.has(Term::continuity))
         throw std::logic_error("the kernel correction corrects the continuity sum: it needs density by continuity");
       const auto xsph = when<Term::xsph>(Xsph<D>{s.options.xsph_epsilon, Kind::solid});
+      std::unique_ptr<PairPass<D>> solid;
       if (s.has(Term::total_lagrangian)) {
         NeighborList<D> initial(s.domain_min, s.domain_max, 2.0 * s.options.smoothing_length, 0.0);
         if (s.variable_spacing()) initial.use_pair_cutoffs(smoothing_length_);
-        solid_internal_pass_ = std::make_unique<TotalLagrangianSolid<D, Smoothing, StoreSolidRates<D>>>(
+        solid = std::make_unique<TotalLagrangianSolid<D, Smoothing, StoreSolidRates<D>>>(
             F, M, kernel, StoreSolidRates<D>{&target_}, s.particles.position, s.particles.mass.data(),
             s.particles.density.data(), std::move(initial), JaumannStressRate<D>{s.solid.shear_modulus},
             when<Term::artificial_viscosity>(viscosity).term, xsph.term,
@@ -479,38 +517,41 @@ template <int D> class SphRhs final : public OdeSystem {
       } else {
         // Each solid pair evaluated once, as the fluid's (the stress force, the artificial stress
         // and viscosity are equal and opposite, the velocity gradient's pair part is the same).
-        solid_internal_pass_ = make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
+        solid = make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
             F, M, kernel, StoreSolidRates<D>{&target_},
             std::tuple<SolidStressForce<D>, VelocityGradient<D>, JaumannStressRate<D>>{{}, {}, {s.solid.shear_modulus}},
             when<Term::continuity>(Continuity<D>{}),
-            when<Term::artificial_stress>(ArtificialStress<D>{1.0 / W_l0, s.solid_options.artificial_stress_n}),
+            when<Term::artificial_stress>(ArtificialStress<D>(1.0 / W_l0, s.solid_options.artificial_stress_n,
+                                                             s.solid_options.artificial_stress_e, N)),
             when<Term::artificial_viscosity>(viscosity), xsph);
-        solid_internal_pass_->neighbors = {F, M};
+        solid->neighbors = {F, M};
         // Two held particles (the clamp, which starts at rest and never moves) add only to their
         // accelerations and XSPH shifts, which hold_clamped() discards; their velocity gradient,
         // density and stress rates are sums of their relative velocity, zero. So their pairs are
         // skipped, the same bits: half the gate's solid pairs, a quarter of the plate's.
-        solid_internal_pass_->held_from = s.clamp_begin;
+        solid->held_from = s.clamp_begin;
       }
+      // Follows the positions (not held): an updated-Lagrangian solid held over an advection
+      // step lost gate particles (hold_configuration).
+      plan_.push_back({std::move(solid), F, M, Part::fast, Writes::store, false});
       if (corrected) {
         correction_pass_ = make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data()},
                                         std::tuple<KernelMoment<D>>{});
         correction_pass_->neighbors = {F, M};
       }
       if (s.has_fluid() || s.has(Term::gravity)) {
-        solid_coupling_pass_ = make_pass<D, compiled_term_sets>(
+        auto coupling = make_pass<D, compiled_term_sets>(
             F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
             when<Term::continuity>(Continuity<D>{}), when<Term::artificial_viscosity>(viscosity),
             when<Term::laminar_viscosity>(LaminarViscosity<D>{s.fluid.dynamic_viscosity}),  // the reaction to the fluid's drag
             when<Term::barrier_force>(BarrierReaction<D>{inv_barrier_dt}), when<Term::gravity>(Gravity<D>{s.gravity}));
-        solid_coupling_pass_->neighbors = {0, F};
+        coupling->neighbors = {0, F};
+        plan_.push_back({std::move(coupling), F, M, Part::slow, Writes::add, true});
       }
       if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)
         normal_pass_ = make_pass<D>(F, M, kernel, StoreColourNormal<D>{&on_interface_, normal_.data()},
                                     std::tuple<ColourGradient<D>>{});
     }
-    if (N > M) passes_.push_back(make_pass<D>(M, N, kernel, StoreDensityRate<D>{&target_},
-                                              std::tuple<Continuity<D>>{}));
     if (s.has(Term::density_summation)) {
       Real unit_self_weight, unused;
       Kernel(1.0).evaluate(0.0, unit_self_weight, unused);
@@ -543,16 +584,15 @@ template <int D> class SphRhs final : public OdeSystem {
     }
   }
 
-  /// unpack() of particles [begin, end) only (the fast part reads the solid alone). One parallel
-  /// region whose loops meet at barriers: a region costs a few microseconds to start and join,
-  /// as much as a small scene's work in it (docs/performance.md, "Fewer parallel regions").
+  /// unpack() of particles [begin, end) only (the fast part reads the solid alone), then the
+  /// terms' initialize for them. One parallel region whose loops meet at barriers: a region
+  /// costs a few microseconds to start and join, as much as a small scene's work in it
+  /// (docs/performance.md, "Fewer parallel regions").
   void unpack(const Real* y, Index begin, Index end) {
     const Index F = layout_.solid_begin, M = layout_.n_moving;
     fields_.rho = y + layout_.density_offset();
     const Real* rho = fields_.rho;
     const Real* m = scene_.particles.mass.data();
-    const bool artificial_stress = scene_.has(Term::artificial_stress);
-    const Real e = scene_.solid_options.artificial_stress_e;
 #pragma omp parallel
     {
 #pragma omp for schedule(static) nowait
@@ -571,8 +611,8 @@ template <int D> class SphRhs final : public OdeSystem {
         deviatoric_[i] = unpack_symmetric<D>(layout_.stress(y, i));
         const Mat<D> sigma = deviatoric_[i] - pressure_[i] * Mat<D>::Identity();
         stress_over_rho2_[i] = sigma / (rho[i] * rho[i]);
-        if (artificial_stress) artificial_stress_[i] = artificial_stress_tensor<D>(sigma, rho[i], e);
       }
+      for (const Sweep& s : plan_) s.pass->initialize(fields_, begin, end);
     }
   }
 
@@ -651,13 +691,12 @@ template <int D> class SphRhs final : public OdeSystem {
   StepLimits limits_, substep_limits_;
   std::vector<Vec<D>> position_, velocity_;
   std::vector<Real> pressure_, volume_, p_over_rho2_;
-  std::vector<Mat<D>> deviatoric_, stress_over_rho2_, artificial_stress_;
+  std::vector<Mat<D>> deviatoric_, stress_over_rho2_;
   std::vector<Mat<D>> strain_term_, spin_;  // per solid particle, from the last evaluation
   std::vector<Mat<D>> kernel_correction_;   // C_i (kernel_correction.hpp); empty unless the option is on
   ParticleFields<D> fields_;
   RateTarget<D> target_;
-  std::vector<std::unique_ptr<PairPass<D>>> passes_;
-  std::unique_ptr<PairPass<D>> solid_internal_pass_, solid_coupling_pass_;  // see rhs_fast()
+  std::vector<Sweep> plan_;
   std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_, correction_pass_;
   Real a_max_ = 0.0;
   StepLimits::Bound bound_ = StepLimits::Bound::sound_speed;  // of the last step asked for
@@ -717,15 +756,14 @@ SphRhs<D>::SphRhs(const Scene<D>& scene)
   p_over_rho2_.assign(std::size_t(n), 0.0);
   deviatoric_.assign(std::size_t(n), Mat<D>::Zero());
   stress_over_rho2_.assign(std::size_t(n), Mat<D>::Zero());
-  artificial_stress_.assign(std::size_t(n), Mat<D>::Zero());
   if (scene.has(Term::kernel_correction)) kernel_correction_.assign(std::size_t(n), Mat<D>::Identity());
   strain_term_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
   spin_.assign(std::size_t(layout_.n_solid()), Mat<D>::Zero());
   fields_ = {position_.data(),         velocity_.data(),          nullptr,
              pressure_.data(),         P.mass.data(),             smoothing_length_.data(),
              P.kind.data(),            volume_.data(),            p_over_rho2_.data(),
-             deviatoric_.data(),       stress_over_rho2_.data(),  artificial_stress_.data(),
-             normal_.data(),           kernel_correction_.empty() ? nullptr : kernel_correction_.data()};
+             deviatoric_.data(),       stress_over_rho2_.data(),  normal_.data(),
+             kernel_correction_.empty() ? nullptr : kernel_correction_.data()};
   target_.solid_begin = layout_.solid_begin;
   target_.strain_term = strain_term_.data();
   target_.spin = spin_.data();

@@ -273,6 +273,9 @@ struct SymmetricTermsPass final : PairPass<D> {
                            StartFromPairSums<D, Sums, Store>{sums.data(), &slabs, store}, t...);
     }, terms);
   }
+  void initialize(const ParticleFields<D>& f, Index from, Index to) const override {
+    std::apply([&](const auto&... t) { initialize_terms<D>(std::max(begin, from), std::min(end, to), f, t...); }, terms);
+  }
   void hold(const NeighborList<D>& neighbors, const ParticleFields<D>& f) override {
     sort_slabs(neighbors, f);
     held_pairs.hold(begin, end, neighbors, kernel, f, [&](Index i) { return evaluated_by(i, end, neighbors); });

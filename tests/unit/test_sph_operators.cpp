@@ -160,7 +160,7 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
   const auto N = static_cast<std::size_t>(n);
   std::vector<Vec<D>> v(N, Vec<D>::Zero());
   std::vector<Real> p(N), volume(N), p_over_rho2(N), h(N, 1.3 * dx);
-  std::vector<Mat<D>> deviatoric(N, Mat<D>::Zero()), stress_over_rho2(N, Mat<D>::Zero()), artificial_stress(N, Mat<D>::Zero());
+  std::vector<Mat<D>> deviatoric(N, Mat<D>::Zero()), stress_over_rho2(N, Mat<D>::Zero());
   for (Index i = 0; i < n; ++i) {
     if (i < M) {
       for (int d = 0; d < D; ++d) P.position[i][d] += 0.3 * dx * u(gen), v[i][d] = u(gen);
@@ -175,12 +175,13 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
       for (int b = 0; b <= a; ++b) deviatoric[i](a, b) = deviatoric[i](b, a) = 5000.0 * u(gen);
     const Mat<D> sigma = deviatoric[i] - p[i] * Mat<D>::Identity();
     stress_over_rho2[i] = sigma / sq(P.density[i]);
-    artificial_stress[i] = artificial_stress_tensor<D>(sigma, P.density[i], 0.3);
   }
   ParticleFields<D> f{};
   f.r = P.position.data(), f.v = v.data(), f.rho = P.density.data(), f.p = p.data(), f.m = P.mass.data();
   f.h = h.data(), f.kind = P.kind.data(), f.volume = volume.data(), f.p_over_rho2 = p_over_rho2.data();
-  f.deviatoric = deviatoric.data(), f.stress_over_rho2 = stress_over_rho2.data(), f.artificial_stress = artificial_stress.data();
+  f.deviatoric = deviatoric.data(), f.stress_over_rho2 = stress_over_rho2.data();
+  const ArtificialStress<D> artificial_stress(30.0, 4.0, 0.3, n);
+  for (Index i = F; i < M; ++i) artificial_stress.initialize(i, f);
   const Real h_max = *std::max_element(h.begin(), h.end());
   auto list_at = [&](const std::vector<Vec<D>>& r) {
     NeighborList<D> list(Vec<D>::Constant(-4 * dx), Vec<D>::Constant(18 * dx), 2.0 * h_max, skin);
@@ -197,7 +198,7 @@ template <int D> void symmetric_sweep_test(bool variable_h, bool solid = false) 
   const auto fluid_terms = std::tuple(PressureForce<D>{}, Continuity<D>{}, LaminarViscosity<D>{1e-3},
                                       ArtificialViscosity<D>{0.5, 20.0, 0.0}, Xsph<D>{0.5, Kind::fluid}, Gravity<D>{gravity});
   const auto solid_terms = std::tuple(SolidStressForce<D>{}, VelocityGradient<D>{}, JaumannStressRate<D>{1e6}, Continuity<D>{},
-                                      ArtificialStress<D>{30.0, 4.0}, ArtificialViscosity<D>{0.5, 20.0, 60.0},
+                                      artificial_stress, ArtificialViscosity<D>{0.5, 20.0, 60.0},
                                       Xsph<D>{0.5, Kind::solid});
   auto rates_of = [&](const auto& terms, auto kernel, bool symmetric, const NeighborList<D>& neighbors,
                       Index held_from = std::numeric_limits<Index>::max()) {
