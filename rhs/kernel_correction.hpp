@@ -24,10 +24,15 @@ template <int D> struct KernelMoment {
 template <int D> Mat<D> kernel_correction_of(const Mat<D>& moment) {
   return moment.determinant() > 1e-3 ? Mat<D>(moment.transpose().inverse()) : Mat<D>::Identity();
 }
+/// Stores C_i, and sigma_i C_i / rho_i^2 in place of sigma_i / rho_i^2, so SolidStressForce sums
+/// m_j (sigma_i C_i / rho_i^2 + sigma_j C_j / rho_j^2) gradW_ij: the corrected gradient, still
+/// equal and opposite for each pair. (M_i reads no stress, so i's may change while others sum.)
 template <int D> struct StoreKernelCorrection {
   Mat<D>* correction;
+  Mat<D>* stress_over_rho2;
   void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const {
     correction[i] = kernel_correction_of<D>(acc.kernel_moment);
+    stress_over_rho2[i] = stress_over_rho2[i] * correction[i];
   }
 };
 

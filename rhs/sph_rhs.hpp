@@ -95,11 +95,19 @@ template <int D> struct AddSolidCouplingRates {
     target->drhodt[i] += acc.drhodt;
   }
 };
-/// Stores a density rate only (walls), or a density itself (summation).
+/// Stores a density rate only (walls).
 template <int D> struct StoreDensityRate {
   const RateTarget<D>* target;
   void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const {
     target->drhodt[i] = acc.drhodt;
+  }
+};
+/// Stores a density itself (summation, which sums it where the others sum drho/dt) into the
+/// densities *density points at.
+template <int D> struct StoreDensity {
+  Real* const* density;
+  void operator()(Index i, const ParticleFields<D>&, const RateAccumulator<D>& acc) const {
+    (*density)[i] = acc.drhodt;
   }
 };
 
@@ -333,7 +341,7 @@ template <int D> class SphRhs final : public OdeSystem {
     if (!summation_pass_) return;
     unpack(y);
     if (neighbors_.update(position_, layout_.n_moving)) check_clumping();
-    target_.drhodt = y + layout_.density_offset();
+    summed_density_ = y + layout_.density_offset();
     summation_pass_->run(neighbors_, fields_);
   }
 
@@ -344,13 +352,14 @@ template <int D> class SphRhs final : public OdeSystem {
 
  private:
   /// f's evaluation plan (plan_, built by build_passes): its sweeps in the order they run, each
-  /// writing the rates of its particles [begin, end). The fast part of a multi-rate step runs the
-  /// fast sweeps, the slow part the slow ones; an `add` sweep adds to the rates a `store` sweep of
-  /// its particles stored before it in the same evaluation, or to zero where none ran. Before the
-  /// sweeps, every evaluation unpacks y's fields, updates the neighbour list, the kernel correction
-  /// and the interface normals (begin_evaluation).
-  enum class Part { slow, fast };
-  enum class Writes { store, add };
+  /// writing the rates of its particles [begin, end), or a field of theirs that the sweeps after
+  /// it read. The fast part of a multi-rate step runs the fast sweeps, the slow part the slow
+  /// ones, both the `every` ones; an `add` sweep adds to the rates a `store` sweep of its
+  /// particles stored before it in the same evaluation, or to zero where none ran. Before the
+  /// sweeps, every evaluation unpacks y's fields (with the terms' initialize), updates the
+  /// neighbour list and the interface normals (begin_evaluation).
+  enum class Part { slow, fast, every };
+  enum class Writes { store, add, fields };
   struct Sweep {
     std::unique_ptr<PairPass<D>> pass;
     Index begin, end;
@@ -375,7 +384,6 @@ template <int D> class SphRhs final : public OdeSystem {
     target_.dvdt = ydot + layout_.velocity_offset();
     target_.drhodt = ydot + layout_.density_offset();
     target_.dSdt = ydot + layout_.stress_offset();
-    if (correction_pass_) correct_stress_force();
     if (!fast_part) update_normals();
     return start;
   }
@@ -433,7 +441,9 @@ template <int D> class SphRhs final : public OdeSystem {
   /// Runs the plan's sweeps of `parts`, in the plan's order. An `add` sweep with no `store`
   /// sweep of its particles before it among them starts from zero rates.
   void run_plan(std::initializer_list<Part> parts) {
-    auto runs = [&](const Sweep& s) { return std::find(parts.begin(), parts.end(), s.part) != parts.end(); };
+    auto runs = [&](const Sweep& s) {
+      return s.part == Part::every || std::find(parts.begin(), parts.end(), s.part) != parts.end();
+    };
     for (auto s = plan_.begin(); s != plan_.end(); ++s) {
       if (!runs(*s)) continue;
       const bool stored = std::any_of(plan_.begin(), s, [&](const Sweep& e) {
@@ -503,6 +513,14 @@ template <int D> class SphRhs final : public OdeSystem {
       if (corrected && !s.has(Term::continuity))
         throw std::logic_error("the kernel correction corrects the continuity sum: it needs density by continuity");
       const auto xsph = when<Term::xsph>(Xsph<D>{s.options.xsph_epsilon, Kind::solid});
+      if (corrected) {
+        // C_i at the current positions, and sigma_i C_i / rho_i^2 for the solid's stress force in
+        // both parts (its own sweep and the coupling): a field, ahead of the sweeps that read it.
+        auto correction = make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data(), stress_over_rho2_.data()},
+                                       std::tuple<KernelMoment<D>>{});
+        correction->neighbors = {F, M};
+        plan_.push_back({std::move(correction), F, M, Part::every, Writes::fields, false});
+      }
       std::unique_ptr<PairPass<D>> solid;
       if (s.has(Term::total_lagrangian)) {
         NeighborList<D> initial(s.domain_min, s.domain_max, 2.0 * s.options.smoothing_length, 0.0);
@@ -534,11 +552,6 @@ template <int D> class SphRhs final : public OdeSystem {
       // Follows the positions (not held): an updated-Lagrangian solid held over an advection
       // step lost gate particles (hold_configuration).
       plan_.push_back({std::move(solid), F, M, Part::fast, Writes::store, false});
-      if (corrected) {
-        correction_pass_ = make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data()},
-                                        std::tuple<KernelMoment<D>>{});
-        correction_pass_->neighbors = {F, M};
-      }
       if (s.has_fluid() || s.has(Term::gravity)) {
         auto coupling = make_pass<D, compiled_term_sets>(
             F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
@@ -556,19 +569,9 @@ template <int D> class SphRhs final : public OdeSystem {
       Real unit_self_weight, unused;
       Kernel(1.0).evaluate(0.0, unit_self_weight, unused);
       const Real solid_mass_factor = s.has_solid() ? s.fluid.rest_density / s.solid.rest_density : 1.0;
-      summation_pass_ = make_pass<D>(0, F, kernel, StoreDensityRate<D>{&target_},
+      summation_pass_ = make_pass<D>(0, F, kernel, StoreDensity<D>{&summed_density_},
                                      std::tuple<DensitySummation<D>>{{unit_self_weight, solid_mass_factor}});
     }
-  }
-
-  /// The kernel correction at the current positions, and sigma_i C_i / rho_i^2 in place of
-  /// sigma_i / rho_i^2, so SolidStressForce sums m_j (sigma_i C_i / rho_i^2 + sigma_j C_j / rho_j^2)
-  /// gradW_ij: the corrected gradient, still equal and opposite for each pair.
-  void correct_stress_force() {
-    correction_pass_->run(neighbors_, fields_);
-#pragma omp parallel for schedule(static)
-    for (Index i = layout_.solid_begin; i < layout_.n_moving; ++i)
-      stress_over_rho2_[i] = stress_over_rho2_[i] * kernel_correction_[i];
   }
 
   /// Interface normals from the current positions: Eq. 39-40 along the interface chains, or the
@@ -666,7 +669,7 @@ template <int D> class SphRhs final : public OdeSystem {
     bool finite = true;
     const Index M = layout_.n_moving;
     // A square root and two finiteness tests a particle: a team from half the usual count of
-    // values (the plate's 1400 particles: 3.7 -> 2.7 us a check on two threads).
+    // values (docs/performance.md, "Fewer parallel regions").
 #pragma omp parallel for schedule(static) reduction(max : a_max) reduction(&& : finite) \
     if (worth_a_team(2 * std::size_t((D + 1) * (M - begin))))
     for (Index i = begin; i < M; ++i) {
@@ -697,7 +700,8 @@ template <int D> class SphRhs final : public OdeSystem {
   ParticleFields<D> fields_;
   RateTarget<D> target_;
   std::vector<Sweep> plan_;
-  std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_, correction_pass_;
+  std::unique_ptr<PairPass<D>> summation_pass_, normal_pass_;
+  Real* summed_density_ = nullptr;  // where summation_pass_ stores: the densities of the state finish_stage finishes
   Real a_max_ = 0.0;
   StepLimits::Bound bound_ = StepLimits::Bound::sound_speed;  // of the last step asked for
   std::array<long, 3> step_bounds_{};

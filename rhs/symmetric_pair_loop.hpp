@@ -42,7 +42,7 @@ template <int D> class Slabs {
     slot_.resize(std::size_t(n));
     members_.resize(std::size_t(n));
     // Three passes over the D coordinates (bounds, slab, place): a team from a third of the
-    // usual count of values (the plate's 1400 particles: 9.2 -> 6.7 us a sort on two threads).
+    // usual count of values (docs/performance.md, "Fewer parallel regions").
     const int team = worth_a_team(3 * std::size_t(D) * std::size_t(n)) ? omp_get_max_threads() : 1;
     lo_.resize(std::size_t(team));
     hi_.resize(std::size_t(team));
