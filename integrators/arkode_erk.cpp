@@ -76,8 +76,11 @@ ARKodeButcherTable with_fsal_stage(ARKodeButcherTable t) {
 }  // namespace
 
 namespace {
-const SteppingApi erk_step{&ERKStepSetStopTime,     &ERKStepEvolve,         &ERKStepGetNumSteps, &ERKStepGetCurrentTime,
-                           &ERKStepSetStabilityFn, &ERKStepSetCFLFraction, &ERKStepSetInitStep, &ERKStepGetCurrentStep};
+const SteppingApi erk_step{&ERKStepSetStopTime,         &ERKStepEvolve,         &ERKStepGetNumSteps,
+                           &ERKStepGetCurrentTime,      &ERKStepSetStabilityFn, &ERKStepSetCFLFraction,
+                           &ERKStepSetInitStep,         &ERKStepGetCurrentStep, &ERKStepGetNumStepAttempts,
+                           &ERKStepGetNumErrTestFails,  &ERKStepGetNumExpSteps, &ERKStepGetNumAccSteps,
+                           &ERKStepGetLastStep};
 }  // namespace
 
 struct ArkodeErk::Impl : ArkodeState {
@@ -166,24 +169,11 @@ void ArkodeErk::restore(OdeSystem& system, const IntegratorState& s, const Integ
 }
 
 IntegratorStats ArkodeErk::stats() const {
-  IntegratorStats s;
-  if (!impl_ || !impl_->mem) return s;
-  void* mem = impl_->mem;
-  ERKStepGetNumSteps(mem, &s.steps);
-  ERKStepGetNumStepAttempts(mem, &s.attempts);
-  ERKStepGetNumErrTestFails(mem, &s.error_failures);
-  ERKStepGetNumExpSteps(mem, &s.stability_limited);
-  ERKStepGetNumAccSteps(mem, &s.accuracy_limited);
-  ERKStepGetNumRhsEvals(mem, &s.rhs_evaluations);
-  realtype h = 0.0;
-  ERKStepGetLastStep(mem, &h);
-  s.last_step = h;
-  s.steps += resumed_stats_.steps;
-  s.attempts += resumed_stats_.attempts;
-  s.error_failures += resumed_stats_.error_failures;
-  s.stability_limited += resumed_stats_.stability_limited;
-  s.accuracy_limited += resumed_stats_.accuracy_limited;
-  s.rhs_evaluations += resumed_stats_.rhs_evaluations;
+  void* mem = impl_ ? impl_->mem : nullptr;
+  IntegratorStats s = stepper_stats(mem, erk_step, resumed_stats_);
+  long evaluations = 0;
+  if (mem) ERKStepGetNumRhsEvals(mem, &evaluations);
+  s.rhs_evaluations += evaluations;
   return s;
 }
 

@@ -29,8 +29,11 @@ const std::vector<ArkodeImex::Pair>& ArkodeImex::pairs() {
 }
 
 namespace {
-const SteppingApi ark_step{&ARKStepSetStopTime,     &ARKStepEvolve,         &ARKStepGetNumSteps, &ARKStepGetCurrentTime,
-                           &ARKStepSetStabilityFn, &ARKStepSetCFLFraction, &ARKStepSetInitStep, &ARKStepGetCurrentStep};
+const SteppingApi ark_step{&ARKStepSetStopTime,         &ARKStepEvolve,         &ARKStepGetNumSteps,
+                           &ARKStepGetCurrentTime,      &ARKStepSetStabilityFn, &ARKStepSetCFLFraction,
+                           &ARKStepSetInitStep,         &ARKStepGetCurrentStep, &ARKStepGetNumStepAttempts,
+                           &ARKStepGetNumErrTestFails,  &ARKStepGetNumExpSteps, &ARKStepGetNumAccSteps,
+                           &ARKStepGetLastStep};
 }  // namespace
 
 struct ArkodeImex::Impl : ArkodeState {
@@ -123,25 +126,11 @@ void ArkodeImex::restore(OdeSystem& system, const IntegratorState& s, const Inte
 }
 
 IntegratorStats ArkodeImex::stats() const {
-  IntegratorStats s = resumed_stats_;
-  if (!impl_ || !impl_->mem) return s;
-  void* mem = impl_->mem;
-  long steps = 0, attempts = 0, error_failures = 0, stability = 0, accuracy = 0, fe = 0, fi = 0;
-  ARKStepGetNumSteps(mem, &steps);
-  ARKStepGetNumStepAttempts(mem, &attempts);
-  ARKStepGetNumErrTestFails(mem, &error_failures);
-  ARKStepGetNumExpSteps(mem, &stability);
-  ARKStepGetNumAccSteps(mem, &accuracy);
-  ARKStepGetNumRhsEvals(mem, &fe, &fi);
-  realtype h = 0.0;
-  ARKStepGetLastStep(mem, &h);
-  s.steps += steps;
-  s.attempts += attempts;
-  s.error_failures += error_failures;
-  s.stability_limited += stability;
-  s.accuracy_limited += accuracy;
+  void* mem = impl_ ? impl_->mem : nullptr;
+  IntegratorStats s = stepper_stats(mem, ark_step, resumed_stats_);
+  long fe = 0, fi = 0;
+  if (mem) ARKStepGetNumRhsEvals(mem, &fe, &fi);
   s.rhs_evaluations += fe;  // of f_E, the whole sweep; f_I's evaluations cost its few pairs
-  s.last_step = h;
   return s;
 }
 

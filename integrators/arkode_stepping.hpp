@@ -24,7 +24,35 @@ struct SteppingApi {
   int (*set_cfl_fraction)(void*, realtype);
   int (*set_init_step)(void*, realtype);
   int (*current_step)(void*, realtype*);
+  int (*num_step_attempts)(void*, long*);
+  int (*num_error_failures)(void*, long*);
+  int (*num_stability_limited)(void*, long*);
+  int (*num_accuracy_limited)(void*, long*);
+  int (*last_step)(void*, realtype*);
 };
+
+/// The statistics of a run: the stepper's counts since it started, added to `resumed` (those
+/// before the checkpoint it resumed from). The right-hand side's evaluations are each
+/// stepper's own to count.
+inline IntegratorStats stepper_stats(void* mem, const SteppingApi& api, const IntegratorStats& resumed) {
+  IntegratorStats s = resumed;
+  if (!mem) return s;
+  long steps = 0, attempts = 0, error_failures = 0, stability = 0, accuracy = 0;
+  api.num_steps(mem, &steps);
+  api.num_step_attempts(mem, &attempts);
+  api.num_error_failures(mem, &error_failures);
+  api.num_stability_limited(mem, &stability);
+  api.num_accuracy_limited(mem, &accuracy);
+  realtype h = 0.0;
+  api.last_step(mem, &h);
+  s.steps += steps;
+  s.attempts += attempts;
+  s.error_failures += error_failures;
+  s.stability_limited += stability;
+  s.accuracy_limited += accuracy;
+  s.last_step = h;
+  return s;
+}
 
 /// The system's step limit (OdeSystem::max_stable_step) as ARKode's explicit stability function,
 /// for an adapter's Impl (user data) with an OdeSystem* system.

@@ -362,11 +362,16 @@ template <int D> class SphRhs final : public OdeSystem {
   enum class Writes { store, add, fields };
   struct Sweep {
     std::unique_ptr<PairPass<D>> pass;
-    Index begin, end;
+    Index begin, end;         // the particles it writes for
+    NeighborRange neighbors;  // the neighbours it sums over: all, or one kind (the solid's own, the fluid)
     Part part;
     Writes writes;
     bool held;  // takes the pairs hold_configuration() holds; false: follows the positions
   };
+  void add_sweep(Sweep sweep) {
+    sweep.pass->neighbors = sweep.neighbors;
+    plan_.push_back(std::move(sweep));
+  }
 
   /// What every evaluation does first: the fields of y, the neighbour list, the normals. The
   /// fast part reads the solid's fields alone and needs no normals. (The list is checked against
@@ -487,19 +492,20 @@ template <int D> class SphRhs final : public OdeSystem {
       throw std::logic_error("the barrier force needs a characteristic step");
     const Real* inv_barrier_dt = &inv_barrier_dt_;
     const Real solid_c = s.has_solid() ? s.solid.sound_speed() : 0.0;
+    const NeighborRange all_neighbors{}, fluid_neighbors{0, F}, solid_neighbors{F, M};
     // The fluid's pairs with each other evaluated once for both particles (half the work;
     // docs/performance.md, "Symmetric sweeps"), those with walls and solid from the fluid's side.
-    if (s.has_fluid()) plan_.push_back({make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
+    if (s.has_fluid()) add_sweep({make_pass_of<SymmetricTermsPass, D, compiled_term_sets>(
         0, F, kernel, StoreMovingRates<D>{&target_}, std::tuple<PressureForce<D>>{},
         when<Term::continuity>(Continuity<D>{}),
         when<Term::laminar_viscosity>(LaminarViscosity<D>{s.fluid.dynamic_viscosity}),
         when<Term::artificial_viscosity>(ArtificialViscosity<D>{s.options.alpha, s.fluid.sound_speed, solid_c, s.options.wall_alpha}),
         when<Term::xsph>(Xsph<D>{s.options.xsph_epsilon, Kind::fluid}),
         when<Term::barrier_force>(BarrierOnFluid<D>{inv_barrier_dt}),
-        when<Term::gravity>(Gravity<D>{s.gravity})), 0, F, Part::slow, Writes::store, true});
+        when<Term::gravity>(Gravity<D>{s.gravity})), 0, F, all_neighbors, Part::slow, Writes::store, true});
     // The walls' density rates (dummy_walls.hpp) from every neighbour.
-    if (N > M) plan_.push_back({make_pass<D>(M, N, kernel, StoreDensityRate<D>{&target_}, std::tuple<Continuity<D>>{}),
-                                M, N, Part::slow, Writes::store, true});
+    if (N > M) add_sweep({make_pass<D>(M, N, kernel, StoreDensityRate<D>{&target_}, std::tuple<Continuity<D>>{}), M, N,
+                          all_neighbors, Part::slow, Writes::store, true});
     if (M > F) {
       // The solid in two sweeps: its own stress waves from its solid neighbours (the fast part
       // of a multi-rate step), then the coupling to the fluid (slow). Fluid and solid see each
@@ -516,10 +522,9 @@ template <int D> class SphRhs final : public OdeSystem {
       if (corrected) {
         // C_i at the current positions, and sigma_i C_i / rho_i^2 for the solid's stress force in
         // both parts (its own sweep and the coupling): a field, ahead of the sweeps that read it.
-        auto correction = make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data(), stress_over_rho2_.data()},
-                                       std::tuple<KernelMoment<D>>{});
-        correction->neighbors = {F, M};
-        plan_.push_back({std::move(correction), F, M, Part::every, Writes::fields, false});
+        add_sweep({make_pass<D>(F, M, kernel, StoreKernelCorrection<D>{kernel_correction_.data(), stress_over_rho2_.data()},
+                                std::tuple<KernelMoment<D>>{}),
+                   F, M, solid_neighbors, Part::every, Writes::fields, false});
       }
       std::unique_ptr<PairPass<D>> solid;
       if (s.has(Term::total_lagrangian)) {
@@ -542,7 +547,6 @@ template <int D> class SphRhs final : public OdeSystem {
             when<Term::artificial_stress>(ArtificialStress<D>(1.0 / W_l0, s.solid_options.artificial_stress_n,
                                                              s.solid_options.artificial_stress_e, N)),
             when<Term::artificial_viscosity>(viscosity), xsph);
-        solid->neighbors = {F, M};
         // Two held particles (the clamp, which starts at rest and never moves) add only to their
         // accelerations and XSPH shifts, which hold_clamped() discards; their velocity gradient,
         // density and stress rates are sums of their relative velocity, zero. So their pairs are
@@ -551,15 +555,14 @@ template <int D> class SphRhs final : public OdeSystem {
       }
       // Follows the positions (not held): an updated-Lagrangian solid held over an advection
       // step lost gate particles (hold_configuration).
-      plan_.push_back({std::move(solid), F, M, Part::fast, Writes::store, false});
+      add_sweep({std::move(solid), F, M, solid_neighbors, Part::fast, Writes::store, false});
       if (s.has_fluid() || s.has(Term::gravity)) {
         auto coupling = make_pass<D, compiled_term_sets>(
             F, M, kernel, AddSolidCouplingRates<D>{&target_}, std::tuple<SolidStressForce<D>>{},
             when<Term::continuity>(Continuity<D>{}), when<Term::artificial_viscosity>(viscosity),
             when<Term::laminar_viscosity>(LaminarViscosity<D>{s.fluid.dynamic_viscosity}),  // the reaction to the fluid's drag
             when<Term::barrier_force>(BarrierReaction<D>{inv_barrier_dt}), when<Term::gravity>(Gravity<D>{s.gravity}));
-        coupling->neighbors = {0, F};
-        plan_.push_back({std::move(coupling), F, M, Part::slow, Writes::add, true});
+        add_sweep({std::move(coupling), F, M, fluid_neighbors, Part::slow, Writes::add, true});
       }
       if (s.has(Term::barrier_force) && s.solid_options.normals == InterfaceNormals::colour)
         normal_pass_ = make_pass<D>(F, M, kernel, StoreColourNormal<D>{&on_interface_, normal_.data()},
