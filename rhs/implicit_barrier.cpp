@@ -7,22 +7,23 @@
 namespace sphfsi {
 
 template <int D> struct ImplicitBarrier<D>::Workspace {
-  Eigen::Matrix<Real, Eigen::Dynamic, 1> a, rhs, solution;
+  using Matrix = Eigen::SparseMatrix<Real, Eigen::ColMajor, Index>;
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> a, rhs, permuted_rhs, permuted_solution, solution;
   std::vector<Eigen::Triplet<Real, Index>> triplets;
-  Eigen::SparseMatrix<Real, Eigen::ColMajor, Index> matrix;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Real, Eigen::ColMajor, Index>> solver;
+  // The upper triangle of P A P^T that the LDL^T factorises, P the AMD ordering of the system A
+  // in the unknowns' numbering: SimplicialLDLT<Matrix> with its default AMD ordering forms P A P^T
+  // anew at every factorisation; here it is formed once per pattern (build_pattern), by the same
+  // routine, and the iterations write its values directly. The same factors to the bit.
+  Matrix permuted;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, Index> permutation, inverse_permutation;
+  Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<Index>> solver;
 
-  std::vector<Index> diagonal, blocks;  // offsets into the matrix's values
+  std::vector<Index> diagonal, blocks;  // offsets into the permuted matrix's values; -1: not stored there
   // The pairs (solid, fluid, whether the solid moves) the pattern was built for, and their unknowns.
   std::vector<std::tuple<Index, Index, bool>> pattern;
   std::vector<std::pair<Index, Index>> unknowns;
   std::vector<std::pair<Index, Index>> last_pairs;  // (solid, fluid) of the last solve's pairs
   std::vector<char> last_active;                    // which acted at its solution
-
-  /// The offset of entry (row, col) among the matrix's values (it must be in the pattern).
-  Index offset(Index row, Index col) {
-    return Index(&matrix.coeffRef(row, col) - matrix.valuePtr());
-  }
 };
 
 template <int D> ImplicitBarrier<D>::ImplicitBarrier() : work_(std::make_unique<Workspace>()) {}
@@ -70,19 +71,20 @@ template <int D> int ImplicitBarrier<D>::solve(const StateLayout<D>& L, Real gam
   w.rhs.resize(D * n);
   for (Index k = 0; k < n; ++k) w.a.template segment<D>(D * k) = L.velocity(z, slot_[k]);
   // The first guess: the pairs that acted at the last solve's solution, where they were there;
-  // the others by their approach at a.
+  // the others by their approach at a. Both lists are sorted by (solid, fluid): one merge.
   active_.assign(pairs_.size(), 0);
+  auto last = w.last_pairs.begin();
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     const std::pair<Index, Index> key(pairs_[q].solid, pairs_[q].fluid);
-    const auto it = std::lower_bound(w.last_pairs.begin(), w.last_pairs.end(), key);
-    active_[q] = it != w.last_pairs.end() && *it == key ? w.last_active[std::size_t(it - w.last_pairs.begin())]
-                                                        : approach(L, z, pairs_[q]) < 0.0;
+    while (last != w.last_pairs.end() && *last < key) ++last;
+    active_[q] = last != w.last_pairs.end() && *last == key ? w.last_active[std::size_t(last - w.last_pairs.begin())]
+                                                            : approach(L, z, pairs_[q]) < 0.0;
   }
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
     // The minimiser's condition for the active pairs: M (z - a) + gamma sum_p m_a k_p (J_p z) J_p^T = 0,
     // J_p z = (z_a - z_b) . n_b.
-    Real* value = w.matrix.valuePtr();
-    std::fill(value, value + w.matrix.nonZeros(), 0.0);
+    Real* value = w.permuted.valuePtr();
+    std::fill(value, value + w.permuted.nonZeros(), 0.0);
     for (Index k = 0; k < n; ++k) {
       const Real m = mass_[slot_[k]];
       for (int d = 0; d < D; ++d) value[w.diagonal[std::size_t(D * k + d)]] = m;
@@ -96,15 +98,17 @@ template <int D> int ImplicitBarrier<D>::solve(const StateLayout<D>& L, Real gam
       // The blocks (a, a) and (b, b) add the pair's block, (a, b) and (b, a) subtract it.
       for (int e = 0; e < 4; ++e) {
         const Index* at = &w.blocks[(q * 4 + std::size_t(e)) * D * D];
-        if (at[0] < 0) continue;
-        for (int k = 0; k < D * D; ++k) value[at[k]] += (e < 2 ? 1.0 : -1.0) * block(k % D, k / D);
+        for (int k = 0; k < D * D; ++k)
+          if (at[k] >= 0) value[at[k]] += (e < 2 ? 1.0 : -1.0) * block(k % D, k / D);
       }
       if (p.unknown_solid < 0)  // a held solid particle: its velocity is a constant of the pair's term
         w.rhs.template segment<D>(D * p.unknown_fluid) += c * L.velocity(z, p.solid).dot(p.normal) * p.normal;
     }
-    w.solver.factorize(w.matrix);
+    w.solver.factorize(w.permuted);
     if (w.solver.info() != Eigen::Success) break;
-    w.solution = w.solver.solve(w.rhs);
+    w.permuted_rhs = w.permutation * w.rhs;
+    w.permuted_solution = w.solver.solve(w.permuted_rhs);
+    w.solution = w.inverse_permutation * w.permuted_solution;
     for (Index k = 0; k < n; ++k) L.velocity(z, slot_[k]) = w.solution.template segment<D>(D * k);
     // A pair whose approach is zero to round-off can flip from one iteration to the next: after
     // a few iterations a pair changes only by more than round-off of the velocities.
@@ -142,12 +146,31 @@ template <int D> void ImplicitBarrier<D>::build_pattern() {
         if (r >= 0 && c >= 0)
           for (int dr = 0; dr < D; ++dr)
             for (int dc = 0; dc < D; ++dc) w.triplets.emplace_back(D * r + dr, D * c + dc, 0.0);
-  w.matrix.resize(D * n, D * n);
-  w.matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
-  w.solver.analyzePattern(w.matrix);
-  // Where each unknown's diagonal and each pair's four blocks sit among the matrix's values.
+  typename Workspace::Matrix matrix(D * n, D * n);
+  matrix.setFromTriplets(w.triplets.begin(), w.triplets.end());
+  // P as SimplicialLDLT orders (SimplicialCholeskyBase::ordering): AMD on the lower triangle's
+  // symmetric pattern.
+  {
+    const typename Workspace::Matrix pattern = matrix.template selfadjointView<Eigen::Lower>();
+    Eigen::AMDOrdering<Index>()(pattern, w.inverse_permutation);
+  }
+  w.permutation = w.inverse_permutation.inverse();
+  // Where each entry of the lower triangle lands in P A P^T's upper one: each value set to its
+  // own offset, then permuted as the factorisation permutes it.
+  Real* ids = matrix.valuePtr();
+  for (Index k = 0; k < matrix.nonZeros(); ++k) ids[k] = Real(k);
+  w.permuted.resize(D * n, D * n);
+  w.permuted.template selfadjointView<Eigen::Upper>() = matrix.template selfadjointView<Eigen::Lower>().twistedBy(w.permutation);
+  std::vector<Index> slot(std::size_t(matrix.nonZeros()), -1);
+  for (Index k = 0; k < w.permuted.nonZeros(); ++k) slot[std::size_t(w.permuted.valuePtr()[k])] = k;
+  w.solver.analyzePattern(w.permuted);
+  // Where each unknown's diagonal and each pair's four blocks sit among its values (an entry of
+  // the upper triangle is not read: -1).
+  auto at = [&](Index row, Index col) {
+    return row >= col ? slot[std::size_t(&matrix.coeffRef(row, col) - matrix.valuePtr())] : Index(-1);
+  };
   w.diagonal.resize(std::size_t(D * n));
-  for (Index k = 0; k < D * n; ++k) w.diagonal[std::size_t(k)] = w.offset(k, k);
+  for (Index k = 0; k < D * n; ++k) w.diagonal[std::size_t(k)] = at(k, k);
   w.blocks.assign(pairs_.size() * 4 * D * D, -1);
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     const Pair& p = pairs_[q];
@@ -157,7 +180,7 @@ template <int D> void ImplicitBarrier<D>::build_pattern() {
       if (ends[e][0] >= 0 && ends[e][1] >= 0)
         for (int c = 0; c < D; ++c)
           for (int r = 0; r < D; ++r)
-            w.blocks[((q * 4 + std::size_t(e)) * D + std::size_t(c)) * D + std::size_t(r)] = w.offset(D * ends[e][0] + r, D * ends[e][1] + c);
+            w.blocks[((q * 4 + std::size_t(e)) * D + std::size_t(c)) * D + std::size_t(r)] = at(D * ends[e][0] + r, D * ends[e][1] + c);
   }
 }
 
