@@ -70,7 +70,11 @@ ArkodeImex::ArkodeImex(const std::string& pair_name, const IntegratorSettings& s
   if (short_name_.empty()) {
     std::ostringstream msg;
     msg << "'" << pair_name << "' is not an additive pair of ARKode (ark:SHORT or ark:ERK_TABLE+DIRK_TABLE of one pair:";
-    for (const Pair& p : pairs()) msg << ' ' << p.short_name << " = " << p.explicit_table << '+' << p.implicit_table << ';';
+    const char* separator = " ";
+    for (const Pair& p : pairs()) {
+      msg << separator << p.short_name << " = " << p.explicit_table << '+' << p.implicit_table;
+      separator = "; ";
+    }
     msg << ')';
     throw InputError(msg.str());
   }
