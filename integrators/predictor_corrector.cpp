@@ -116,7 +116,7 @@ bool PredictorCorrector::advance_to(double t_out, const StopRequest& stop) {
       evaluate_start();
       next = lattice_.next(t_, t_out, [&] {
         ++stats_.stability_limited;
-        return multirate() ? system_->max_slow_step(t_, y_) : system_->max_stable_step(t_, y_);
+        return multirate() ? system_->max_multirate_step(t_, y_, substeps_) : system_->max_stable_step(t_, y_);
       });
       const double dt = next.t_next - t_;
       if (multirate()) {

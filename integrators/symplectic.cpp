@@ -130,7 +130,7 @@ void SymplecticScheme::add_implicit_rate() {
 }
 
 double SymplecticScheme::stable_step() {
-  return multirate() ? system_->max_slow_step(t_, y_) : system_->max_stable_step(t_, y_);
+  return multirate() ? system_->max_multirate_step(t_, y_, substeps_) : system_->max_stable_step(t_, y_);
 }
 
 void SymplecticScheme::initialize(OdeSystem& system, double t0, Real* y) {

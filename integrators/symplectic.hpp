@@ -68,7 +68,8 @@ namespace sphfsi {
 ///   v += dt/2 f_s(n+1),
 /// each f_f of the sub-step's own state, the last of them and f_s(n+1) at the same point. With
 /// m = 1 it is kdk2 on f_s + f_f. m = substeps, or (substeps = 0) as many as the fast part's
-/// limit needs (OdeSystem::max_fast_step) at a step from the slow part's (max_slow_step).
+/// limit needs (OdeSystem::max_fast_step) at a step from the slow part's
+/// (OdeSystem::max_multirate_step: with m fixed, at most m stable steps).
 ///
 /// Each takes a fixed dt or the system's stability limit at each step's start. The stresses
 /// follow the system's increment (METHOD Eq. 28 where pc uses it), with D and W of the rate the

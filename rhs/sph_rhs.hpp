@@ -272,8 +272,16 @@ template <int D> class SphRhs final : public OdeSystem {
   }
 
   /// The slow part's limit: the fluid's sound speed in place of the solid's waves.
-  Real max_slow_step(Real, const Real* y) override {
-    return counted(max_step(y, scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed(), limits_, &bound_));
+  Real max_slow_step(Real, const Real* y) override { return counted(max_step(y, slow_speed(), limits_, &bound_)); }
+  /// As OdeSystem's, the limit that sets the step counted once.
+  Real max_multirate_step(Real, const Real* y, int substeps) override {
+    const Real slow = max_step(y, slow_speed(), limits_, &bound_);
+    if (substeps <= 0) return counted(slow);
+    StepLimits::Bound stable_bound{};
+    const Real stable = substeps * max_step(y, signal_speed(), limits_, &stable_bound);
+    if (!(stable < slow)) return counted(slow);
+    bound_ = stable_bound;
+    return counted(stable);
   }
 
   Real max_stable_step(Real, const Real* y) override { return counted(max_step(y, signal_speed(), limits_, &bound_)); }
@@ -284,6 +292,8 @@ template <int D> class SphRhs final : public OdeSystem {
   /// The solid's sub-step, at its own CFL number (the fluid's forces are held over it).
   Real max_fast_step(Real, const Real* y) override { return max_step(y, signal_speed(), substep_limits_); }
 
+  /// The slow part's fastest wave: the fluid's sound speed where there is fluid.
+  Real slow_speed() const { return scene_.has_fluid() ? scene_.fluid.sound_speed : signal_speed(); }
   /// The fastest wave of the scene: the fluid's sound speed or the solid's P wave.
   Real signal_speed() const {
     return std::max(scene_.has_fluid() ? scene_.fluid.sound_speed : 0.0, scene_.has_solid() ? scene_.solid.wave_speed() : 0.0);

@@ -75,6 +75,14 @@ class OdeSystem {
   virtual void rhs_fast(Real /*t*/, const Real* /*y*/, Real* /*ydot*/) { throw std::logic_error("no multi-rate split"); }
   /// The largest step the slow part's stability limits allow (the fast part sub-stepped).
   virtual Real max_slow_step(Real t, const Real* y) { return max_stable_step(t, y); }
+  /// The step of a multi-rate scheme that takes `substeps` sub-steps of the fast part a step (0:
+  /// as many as max_fast_step needs): the slow part's limit, and with a fixed number of
+  /// sub-steps at most that many stable steps, beyond which the sub-steps leave the fast part's
+  /// own limit.
+  virtual Real max_multirate_step(Real t, const Real* y, int substeps) {
+    const Real slow = max_slow_step(t, y);
+    return substeps > 0 ? std::min(slow, substeps * max_stable_step(t, y)) : slow;
+  }
   /// The largest sub-step of the fast part alone (how many sub-steps a slow step needs).
   virtual Real max_fast_step(Real t, const Real* y) { return max_stable_step(t, y); }
   /// The components the fast part changes, in increasing order: rhs_fast() reads y and writes

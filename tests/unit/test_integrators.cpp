@@ -128,6 +128,24 @@ TEST_CASE("multi-rate pc: stable beyond the fast limit, second order in the slow
   CHECK(split_run(0.05, 3, 1.0, true) == split_run(0.05, 3, 1.0, false));
 }
 
+TEST_CASE("multi-rate with a fixed number of sub-steps: no sub-step beyond the stable step", "[integrator]") {
+  // The slow limit (0.5) is 50 stable steps (0.01): two sub-steps of a step at the slow limit
+  // would leave the fast oscillator's limit and grow. At dt = auto the step is at most two
+  // stable steps, and the fast oscillator stays bounded; substeps = 0 takes as many as needed.
+  for (const char* spec : {"pc", "kdk2"}) {  // dual sub-steps as kdk2 does (it needs a scene with fluid)
+    INFO(spec);
+    IntegratorStats stats;
+    const auto y = split_run(0.0, 2, 1.0, false, spec, &stats);
+    CHECK(stats.steps >= 50);
+    CHECK(stats.last_step <= 2 * 0.01 * (1.0 + 1e-12));
+    CHECK(std::abs(y[0]) < 1.0);
+    CHECK(std::abs(y[2]) <= 1.0 + 1e-6);
+  }
+  IntegratorStats automatic;
+  split_run(0.0, 0, 1.0, false, "pc", &automatic);
+  CHECK(automatic.steps == 2);  // 0.5 a step, ceil(0.5 / 0.008) = 63 sub-steps each
+}
+
 TEST_CASE("MRI: stable beyond the fast limit, its coupling's order in the slow step", "[integrator]") {
   const auto exact = split_run(1e-5, 1);
   for (const auto& [coupling, q] : {std::pair{"ARKODE_MIS_KW3", 3}, {"ARKODE_MRI_GARK_ERK33a", 3}, {"ARKODE_MRI_GARK_ERK45a", 4}}) {
